@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.22)
+project(sbmpc VERSION 0.1.0 DESCRIPTION "Sampling-Based Model Predictive Control" LANGUAGES CXX)
+
+option(SBMPC_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPC_BUILD_EXAMPLES "Build the dissertation reproductions" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPC_BUILD_CLI "Build the sbmpc command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(SBMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# All dependencies come from Debian packages (see cmake/install-deps.sh); nothing is downloaded.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(sbmpc_warnings INTERFACE)
+target_compile_options(sbmpc_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${SBMPC_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# The library: templated core in include/, compiled part (FCL world, JSON I/O) in src/.
+add_library(sbmpc
+  src/collision/world.cpp
+  src/io/scenario.cpp
+  src/io/result.cpp
+  src/io/run.cpp
+)
+add_library(sbmpc::sbmpc ALIAS sbmpc)
+target_compile_features(sbmpc PUBLIC cxx_std_20)
+set_target_properties(sbmpc PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
+                      EXPORT_NAME sbmpc VERSION ${PROJECT_VERSION})
+target_include_directories(sbmpc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(sbmpc PUBLIC Eigen3::Eigen PRIVATE fcl nlohmann_json::nlohmann_json
+                      $<BUILD_INTERFACE:sbmpc_warnings>)
+
+if(SBMPC_BUILD_CLI)
+  find_package(CLI11 2 REQUIRED)
+  find_package(Threads REQUIRED)
+  add_executable(sbmpc_cli src/cli/main.cpp)
+  set_target_properties(sbmpc_cli PROPERTIES OUTPUT_NAME sbmpc)
+  target_link_libraries(sbmpc_cli PRIVATE sbmpc CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sbmpc_warnings)
+  install(TARGETS sbmpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# Installation and the CMake package: find_package(sbmpc CONFIG REQUIRED) -> sbmpc::sbmpc
+install(TARGETS sbmpc EXPORT sbmpcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/sbmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SBMPC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sbmpc)
+install(EXPORT sbmpcTargets NAMESPACE sbmpc:: DESTINATION ${SBMPC_CMAKE_DIR})
+configure_package_config_file(cmake/sbmpcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfig.cmake
+                              INSTALL_DESTINATION ${SBMPC_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfigVersion.cmake
+        DESTINATION ${SBMPC_CMAKE_DIR})
+
+if(SBMPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SBMPC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SBMPC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

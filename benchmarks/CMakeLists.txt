@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+function(sbmpc_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sbmpc benchmark::benchmark benchmark::benchmark_main sbmpc_warnings)
+  target_compile_definitions(${name} PRIVATE SBMPC_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+endfunction()

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs every build, test and plot dependency of sbmpc from Debian 12 packages.
+# Run as root (or with sudo). Nothing else is downloaded by the build.
+set -euo pipefail
+packages=(build-essential cmake libeigen3-dev libfcl-dev libccd-dev nlohmann-json3-dev libcli11-dev
+          catch2 libbenchmark-dev python3-matplotlib)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,33 @@
+#pragma once
+/// \file
+/// The CollisionChecker concept: how obstacle checking plugs into SBMPO.
+///
+/// Required members of a checker `C` for position dimension P (2 or 3):
+///  - `bool point_free(const Vec<P>& p) const;` the vehicle sphere at p is free;
+///  - `bool segment_free(const Vec<P>& a, const Vec<P>& b) const;` the vehicle
+///    sphere swept along the straight segment a -> b (two consecutive
+///    integration states) touches no obstacle.
+/// Queries must be const and safe to call concurrently from several planners.
+#include <sbmpc/core/types.hpp>
+
+#include <concepts>
+
+namespace sbmpc {
+
+template <class C, int P>
+concept CollisionChecker = requires(const C& c, const Vec<P>& a, const Vec<P>& b) {
+  { c.point_free(a) } -> std::convertible_to<bool>;
+  { c.segment_free(a, b) } -> std::convertible_to<bool>;
+};
+
+/// Obstacle-free space: every query succeeds.
+struct FreeSpace {
+  template <int P>
+  [[nodiscard]] bool point_free(const Vec<P>& /*p*/) const { return true; }
+  template <int P>
+  [[nodiscard]] bool segment_free(const Vec<P>& /*a*/, const Vec<P>& /*b*/) const { return true; }
+};
+
+static_assert(CollisionChecker<FreeSpace, 2> && CollisionChecker<FreeSpace, 3>);
+
+}  // namespace sbmpc

@@ -1,0 +1,63 @@
+#pragma once
+/// \file
+/// One integration step (forward Euler as in the dissertation, or RK4) and
+/// open-loop simulation of a piecewise-constant control sequence.
+#include <sbmpc/models/concepts.hpp>
+
+#include <cmath>
+#include <vector>
+
+namespace sbmpc {
+
+/// Advance `x` by `dt` under constant input `u`.
+template <DynamicsModel M>
+[[nodiscard]] StateOf<M> integrate_step(const M& model, Integrator integrator, const StateOf<M>& x,
+                                        const InputOf<M>& u, double dt) {
+  if constexpr (DiscreteStepModel<M>) {
+    (void)integrator;
+    return model.step(x, u, dt);
+  } else {
+    if (integrator == Integrator::euler) {
+      return x + dt * model.derivative(x, u);  // x(k+1) = x(k) + T f(x(k), u)
+    }
+    const StateOf<M> k1 = model.derivative(x, u);
+    const StateOf<M> k2 = model.derivative(x + 0.5 * dt * k1, u);
+    const StateOf<M> k3 = model.derivative(x + 0.5 * dt * k2, u);
+    const StateOf<M> k4 = model.derivative(x + dt * k3, u);
+    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+}
+
+/// Number of integration steps of length `dt` in a control held for `duration`.
+[[nodiscard]] inline int steps_in(double duration, double dt) {
+  return static_cast<int>(std::lround(duration / dt));
+}
+
+/// Integrate `controls` open loop from `start`, recording the state at every
+/// integration step (t = 0 included). This is how a Plan's trajectory is
+/// produced, so re-running it on a plan's controls reproduces the trajectory.
+template <DynamicsModel M>
+[[nodiscard]] std::vector<TrajectoryPoint<M::state_dim>> simulate(
+    const M& model, Integrator integrator, double dt, const StateOf<M>& start,
+    const std::vector<ControlSegment<M::input_dim>>& controls) {
+  std::vector<TrajectoryPoint<M::state_dim>> out;
+  std::size_t total = 1;
+  for (const auto& c : controls) total += static_cast<std::size_t>(std::max(0, steps_in(c.duration, dt)));
+  out.reserve(total);
+  StateOf<M> x = start;
+  double t = 0.0;
+  int k = 0;
+  out.push_back({t, x});
+  for (const auto& c : controls) {
+    const int n = steps_in(c.duration, dt);
+    for (int i = 0; i < n; ++i) {
+      x = integrate_step(model, integrator, x, c.input, dt);
+      ++k;
+      t = k * dt;
+      out.push_back({t, x});
+    }
+  }
+  return out;
+}
+
+}  // namespace sbmpc

@@ -1,0 +1,121 @@
+#pragma once
+/// \file
+/// Basic value types shared by every part of sbmpc: fixed-size vectors,
+/// box bounds, the planner settings (Tables 4.2 / 4.7 of the dissertation),
+/// the plan result and its status.
+#include <Eigen/Core>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+namespace sbmpc {
+
+template <int N>
+using Vec = Eigen::Matrix<double, N, 1>;
+
+inline constexpr double infinity = std::numeric_limits<double>::infinity();
+
+/// Axis-aligned box bounds; an infinite entry means "unbounded" in that coordinate.
+template <int N>
+struct Bounds {
+  Vec<N> min = Vec<N>::Constant(-infinity);
+  Vec<N> max = Vec<N>::Constant(infinity);
+
+  [[nodiscard]] bool contains(const Vec<N>& x) const {
+    for (int i = 0; i < N; ++i)
+      if (!(x[i] >= min[i] && x[i] <= max[i])) return false;  // NaN fails too
+    return true;
+  }
+  [[nodiscard]] bool finite() const { return min.allFinite() && max.allFinite(); }
+};
+
+/// How one integration step is taken (the dissertation uses forward Euler, ch. 4 intro).
+enum class Integrator : std::uint8_t { euler, rk4 };
+
+[[nodiscard]] constexpr std::string_view to_string(Integrator i) {
+  return i == Integrator::euler ? "euler" : "rk4";
+}
+
+/// Outcome of a search; "no path" is an outcome, not an error.
+enum class PlanStatus : std::uint8_t {
+  success,        ///< a path into the goal region was found
+  no_path,        ///< the sampled search space was exhausted
+  limit_reached,  ///< max_expansions or time_limit was hit first
+};
+
+[[nodiscard]] constexpr std::string_view to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::success: return "success";
+    case PlanStatus::no_path: return "no_path";
+    case PlanStatus::limit_reached: return "limit_reached";
+  }
+  return "unknown";
+}
+
+/// SBMPO tuning parameters. Defaults are Table 4.2 (2D kinematic runs).
+/// \tparam StateDim dimension of the model state (for the per-coordinate grid).
+template <int StateDim>
+struct Settings {
+  int branching = 10;               ///< B: Halton input samples per expansion (Alg. 3)
+  /// Implicit state grid cell size per state coordinate (sec. 3.3.1.2);
+  /// a value <= 0 or infinite excludes that coordinate from the grid.
+  Vec<StateDim> grid_resolution = Vec<StateDim>::Constant(0.1);
+  Integrator integrator = Integrator::euler;
+  double integration_step = 0.1;    ///< model step inside an edge [s]
+  double control_period = 1.0;      ///< duration of one edge (control update) [s]
+  double g_weight = 0.8;            ///< priority f = g_weight*g + h_weight*h (Table 4.2)
+  double h_weight = 1.0;
+  std::size_t max_expansions = 200000;
+  double time_limit = 10.0;         ///< wall-clock limit [s]; <= 0 disables it
+
+  /// Number of integration steps per edge (control_period / integration_step, rounded).
+  [[nodiscard]] int steps_per_edge() const {
+    return static_cast<int>(std::lround(control_period / integration_step));
+  }
+};
+
+/// A piecewise-constant control held for `duration` seconds from time `t`.
+template <int InputDim>
+struct ControlSegment {
+  double t = 0.0;
+  double duration = 0.0;
+  Vec<InputDim> input = Vec<InputDim>::Zero();
+};
+
+/// The state at one integration step.
+template <int StateDim>
+struct TrajectoryPoint {
+  double t = 0.0;
+  Vec<StateDim> state = Vec<StateDim>::Zero();
+};
+
+/// The goal region: a ball of `radius` around `position` (in position space).
+template <int PosDim>
+struct Goal {
+  Vec<PosDim> position = Vec<PosDim>::Zero();
+  double radius = 0.5;
+  [[nodiscard]] bool contains(const Vec<PosDim>& p) const {
+    return (p - position).norm() <= radius;
+  }
+};
+
+/// Result of SBMPO: status, the control sequence from the start and the
+/// trajectory obtained by integrating it (see sbmpc::simulate).
+template <int StateDim, int InputDim>
+struct Plan {
+  PlanStatus status = PlanStatus::no_path;
+  double cost = 0.0;                 ///< sum of edge costs along the path
+  double path_length = 0.0;          ///< Euclidean length of the trajectory's positions
+  double planning_time_s = 0.0;
+  std::size_t expansions = 0;        ///< priority-queue pops (Alg. 2 iterations)
+  std::size_t nodes = 0;             ///< nodes created in the graph
+  std::vector<ControlSegment<InputDim>> controls;
+  std::vector<TrajectoryPoint<StateDim>> trajectory;
+};
+
+}  // namespace sbmpc

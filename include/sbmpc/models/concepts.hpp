@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// The DynamicsModel concept: how a vehicle model plugs into SBMPO.
+///
+/// Required members of a model type `M`:
+///  - `static constexpr int state_dim, input_dim, position_dim;`
+///  - `Vec<state_dim> derivative(const Vec<state_dim>& x, const Vec<input_dim>& u) const;`
+///    the continuous dynamics x' = f(x, u);
+///  - `Vec<position_dim> position(const Vec<state_dim>& x) const;`
+///  - `Bounds<state_dim> default_state_bounds() const;` and
+///    `Bounds<input_dim> default_input_bounds() const;` (Tables 4.5 / 4.6).
+/// Optional members:
+///  - `Vec<state_dim> step(const Vec<state_dim>& x, const Vec<input_dim>& u, double dt) const;`
+///    a discrete one-step map used instead of the integrator (discrete models);
+///  - `bool valid(const Vec<state_dim>& x) const;` an extra guard evaluated at
+///    every integration step (e.g. the theta = +-90 deg singularity of eq. 2.9).
+/// Models are immutable during planning and must be safe to call from
+/// several threads when several planners share one model.
+#include <sbmpc/core/types.hpp>
+
+#include <concepts>
+
+namespace sbmpc {
+
+template <class M>
+using StateOf = Vec<M::state_dim>;
+template <class M>
+using InputOf = Vec<M::input_dim>;
+template <class M>
+using PositionOf = Vec<M::position_dim>;
+
+template <class M>
+concept DynamicsModel = requires {
+  { M::state_dim } -> std::convertible_to<int>;
+  { M::input_dim } -> std::convertible_to<int>;
+  { M::position_dim } -> std::convertible_to<int>;
+} && (M::state_dim > 0) && (M::input_dim > 0) && (M::position_dim == 2 || M::position_dim == 3) &&
+    requires(const M& m, const StateOf<M>& x, const InputOf<M>& u) {
+      { m.derivative(x, u) } -> std::convertible_to<StateOf<M>>;
+      { m.position(x) } -> std::convertible_to<PositionOf<M>>;
+      { m.default_state_bounds() } -> std::convertible_to<Bounds<M::state_dim>>;
+      { m.default_input_bounds() } -> std::convertible_to<Bounds<M::input_dim>>;
+    };
+
+/// A model that supplies its own discrete one-step map.
+template <class M>
+concept DiscreteStepModel = DynamicsModel<M> && requires(const M& m, const StateOf<M>& x,
+                                                         const InputOf<M>& u, double dt) {
+  { m.step(x, u, dt) } -> std::convertible_to<StateOf<M>>;
+};
+
+/// A model with an extra state-validity guard.
+template <class M>
+concept GuardedModel = DynamicsModel<M> && requires(const M& m, const StateOf<M>& x) {
+  { m.valid(x) } -> std::convertible_to<bool>;
+};
+
+}  // namespace sbmpc

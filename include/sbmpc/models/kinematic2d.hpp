@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// Reduced 2-D kinematic AUV model, eq. 4.1:
+///   x' = u cos(psi),  y' = u sin(psi),  psi' = r.
+/// State [x y psi], input [u r]. Default bounds from section 4.1.1.
+#include <sbmpc/models/concepts.hpp>
+
+#include <numbers>
+
+namespace sbmpc::models {
+
+struct Kinematic2D {
+  static constexpr int state_dim = 3;
+  static constexpr int input_dim = 2;
+  static constexpr int position_dim = 2;
+  using State = Vec<3>;
+  using Input = Vec<2>;
+
+  [[nodiscard]] State derivative(const State& x, const Input& u) const {
+    return State(u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[1]);  // eq. 4.1
+  }
+  [[nodiscard]] Vec<2> position(const State& x) const { return x.head<2>(); }
+
+  /// x, y in [-5, 30] m, psi in [-2 pi, 2 pi] (the public Table 4.3 scenarios' choice).
+  [[nodiscard]] Bounds<3> default_state_bounds() const {
+    constexpr double two_pi = 2.0 * std::numbers::pi;
+    return {State(-5.0, -5.0, -two_pi), State(30.0, 30.0, two_pi)};
+  }
+  /// u in [0, 2] m/s, r in [-15, 15] deg/s (section 4.1.1).
+  [[nodiscard]] Bounds<2> default_input_bounds() const {
+    constexpr double r = 15.0 * std::numbers::pi / 180.0;
+    return {Input(0.0, -r), Input(2.0, r)};
+  }
+};
+
+static_assert(DynamicsModel<Kinematic2D>);
+
+}  // namespace sbmpc::models

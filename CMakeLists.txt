@@ -23,7 +23,17 @@ add_library(sbmpc_warnings INTERFACE)
 target_compile_options(sbmpc_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${SBMPC_WARNINGS_AS_ERRORS}>:-Werror>)
 
-# The library: templated core in include/, compiled part (FCL world, JSON I/O) in src/.
+# sbmpc::core: the header-only templated SBMPO core (Eigen only, no FCL, no I/O).
+add_library(sbmpc_core INTERFACE)
+add_library(sbmpc::core ALIAS sbmpc_core)
+set_target_properties(sbmpc_core PROPERTIES EXPORT_NAME core)
+target_compile_features(sbmpc_core INTERFACE cxx_std_20)
+target_include_directories(sbmpc_core INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(sbmpc_core INTERFACE Eigen3::Eigen)
+
+# sbmpc::sbmpc: the core plus the compiled part (FCL world, JSON I/O) in src/.
 add_library(sbmpc
   src/collision/world.cpp
   src/io/scenario.cpp
@@ -34,10 +44,7 @@ add_library(sbmpc::sbmpc ALIAS sbmpc)
 target_compile_features(sbmpc PUBLIC cxx_std_20)
 set_target_properties(sbmpc PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
                       EXPORT_NAME sbmpc VERSION ${PROJECT_VERSION})
-target_include_directories(sbmpc PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sbmpc PUBLIC Eigen3::Eigen PRIVATE fcl nlohmann_json::nlohmann_json
+target_link_libraries(sbmpc PUBLIC sbmpc_core PRIVATE fcl nlohmann_json::nlohmann_json
                       $<BUILD_INTERFACE:sbmpc_warnings>)
 
 if(SBMPC_BUILD_CLI)
@@ -50,7 +57,7 @@ if(SBMPC_BUILD_CLI)
 endif()
 
 # Installation and the CMake package: find_package(sbmpc CONFIG REQUIRED) -> sbmpc::sbmpc
-install(TARGETS sbmpc EXPORT sbmpcTargets
+install(TARGETS sbmpc sbmpc_core EXPORT sbmpcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,16 +5,157 @@ add_library(sbmpc_catch_main OBJECT catch_main.cpp)
 target_link_libraries(sbmpc_catch_main PUBLIC Catch2::Catch2)
 
 # One executable per area so the areas compile in parallel.
+# sbmpc_add_test(name [CORE] sources...): CORE tests need only the header-only core.
 function(sbmpc_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE sbmpc sbmpc_catch_main Catch2::Catch2 sbmpc_warnings)
+  set(lib sbmpc)
+  set(sources ${ARGN})
+  if(ARGV1 STREQUAL "CORE")
+    set(lib sbmpc_core)
+    list(REMOVE_AT sources 0)
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${lib} sbmpc_catch_main Catch2::Catch2 sbmpc_warnings)
   target_compile_definitions(${name} PRIVATE
-    SBMPC_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    SBMPC_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
     SBMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}:")
 endfunction()
 
-sbmpc_add_test(test_core test_halton.cpp test_heap.cpp test_grid.cpp test_search.cpp)
-sbmpc_add_test(test_models test_kinematic2d.cpp)
+sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_search.cpp alloc_counter.cpp)
+sbmpc_add_test(test_models CORE test_kinematic2d.cpp)
 sbmpc_add_test(test_collision test_collision.cpp)
 sbmpc_add_test(test_io test_scenario.cpp)
+
+# test_io mutates JSON documents with nlohmann::json directly.
+target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
+sbmpc_add_test(test_nps_auv2 CORE test_nps_auv2.cpp)
+
+# ---- Command-line tests (exit codes of `sbmpc`, see tests/cli/*.cmake) ----
+if(TARGET sbmpc_cli)
+  set(SBMPC_CLI_DATA ${CMAKE_SOURCE_DIR}/tests/data)
+  set(SBMPC_CLI_WORK ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+  # sbmpc_cli_test(name EXIT code ARGS a|b|c [STDERR text] [JSON_FILE f CHECKS k=v|k=v] [STDOUT_JSON])
+  function(sbmpc_cli_test name)
+    cmake_parse_arguments(T "STDOUT_JSON" "EXIT;ARGS;STDERR;JSON_FILE;CHECKS" "" ${ARGN})
+    set(defs -DSBMPC=$<TARGET_FILE:sbmpc_cli> "-DARGS=${T_ARGS}" -DEXPECT_EXIT=${T_EXIT}
+             -DCLEAN_DIR=${SBMPC_CLI_WORK}/${name})
+    if(DEFINED T_STDERR)
+      list(APPEND defs "-DEXPECT_STDERR=${T_STDERR}")
+    endif()
+    if(DEFINED T_JSON_FILE)
+      list(APPEND defs "-DJSON_FILE=${T_JSON_FILE}" "-DJSON_CHECKS=${T_CHECKS}")
+    endif()
+    if(T_STDOUT_JSON)
+      list(APPEND defs -DJSON_STDOUT=ON)
+    endif()
+    add_test(NAME cli:${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli.cmake)
+  endfunction()
+
+  # Every malformed scenario is rejected with exit 2 and a message naming the field.
+  set(SBMPC_MALFORMED
+      "invalid_json|invalid JSON" "empty|invalid JSON" "not_an_object|expected an object"
+      "nan|goal.radius: invalid JSON" "infinity|start.state[1]: not a finite number"
+      "missing_goal|goal: required field missing" "missing_goal_radius|goal.radius: required field missing"
+      "missing_model|model: required field missing" "wrong_type_state|start.state: expected"
+      "wrong_type_branching|planner.branching: expected an integer"
+      "wrong_length_state|start.state: expected an array of 3 numbers"
+      "wrong_length_goal|goal.position: expected an array of 2 numbers"
+      "wrong_length_bounds|input_bounds.max: expected an array of 2"
+      "negative_radius|obstacles[0].radius: must be >= 0" "negative_goal_radius|goal.radius: must be >= 0"
+      "negative_vehicle_radius|vehicle.radius: must be >= 0"
+      "bounds_min_above_max|state_bounds.min[1]: greater than state_bounds.max[1]"
+      "unknown_model|model: unknown model 'torpedo'" "unknown_obstacle_type|obstacles[1].type: unknown obstacle type"
+      "unknown_integrator|planner.integrator: unknown integrator" "unknown_format|format: unsupported format"
+      "zero_integration_step|planner.integration_step: must be > 0"
+      "negative_control_period|planner.control_period: must be > 0" "zero_branching|planner.branching: must be >= 1"
+      "period_not_multiple|planner.control_period: control_period must be a multiple"
+      "start_outside_bounds|start.state[0]: -6 is outside state_bounds"
+      "start_in_obstacle|start.state: start position is inside obstacles[0]"
+      "unbounded_input|input_bounds.max[0]: must be finite for planning")
+  foreach(entry IN LISTS SBMPC_MALFORMED)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 case)
+    list(GET parts 1 text)
+    sbmpc_cli_test(reject-${case} EXIT 2 ARGS "plan|${SBMPC_CLI_DATA}/malformed/${case}.json" STDERR "${text}")
+  endforeach()
+  # The malformed directory holds nothing untested.
+  file(GLOB SBMPC_MALFORMED_FILES RELATIVE ${SBMPC_CLI_DATA}/malformed ${SBMPC_CLI_DATA}/malformed/*.json)
+  list(LENGTH SBMPC_MALFORMED_FILES n_files)
+  list(LENGTH SBMPC_MALFORMED n_cases)
+  if(NOT n_files EQUAL n_cases)
+    message(WARNING "tests/data/malformed has ${n_files} scenarios but ${n_cases} cli:reject-* tests")
+  endif()
+
+  # Bad command lines and missing files: exit 2.
+  sbmpc_cli_test(args-none EXIT 2 ARGS "")
+  sbmpc_cli_test(args-unknown-subcommand EXIT 2 ARGS "frobnicate")
+  sbmpc_cli_test(args-plan-no-scenario EXIT 2 ARGS "plan" STDERR "scenario")
+  sbmpc_cli_test(args-plan-unknown-option EXIT 2 ARGS "plan|${SBMPC_CLI_DATA}/cli/open_water.json|--frobnicate")
+  sbmpc_cli_test(args-plan-missing-file EXIT 2 ARGS "plan|${SBMPC_CLI_WORK}/no-such-file.json" STDERR "cannot open file")
+  sbmpc_cli_test(args-plan-unwritable-output EXIT 2
+                 ARGS "plan|${SBMPC_CLI_DATA}/cli/open_water.json|-o|${SBMPC_CLI_WORK}/no/such/dir/r.json" STDERR "-o")
+  sbmpc_cli_test(args-batch-no-out EXIT 2 ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json" STDERR "--out")
+  sbmpc_cli_test(args-batch-no-files EXIT 2 ARGS "batch|--out|${SBMPC_CLI_WORK}/args-batch-no-files")
+  sbmpc_cli_test(args-batch-zero-jobs EXIT 2
+                 ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json|--out|${SBMPC_CLI_WORK}/x|--jobs|0" STDERR "--jobs")
+  sbmpc_cli_test(args-batch-bad-jobs EXIT 2
+                 ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json|--out|${SBMPC_CLI_WORK}/x|--jobs|many" STDERR "--jobs")
+  sbmpc_cli_test(args-simulate-no-controls EXIT 2 ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json"
+                 STDERR "--controls")
+  sbmpc_cli_test(args-simulate-missing-controls EXIT 2
+                 ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${SBMPC_CLI_WORK}/none.json"
+                 STDERR "cannot open file")
+  sbmpc_cli_test(args-simulate-malformed-scenario EXIT 2
+                 ARGS "simulate|${SBMPC_CLI_DATA}/malformed/negative_radius.json|--controls|${SBMPC_CLI_DATA}/malformed/controls/bad_duration.json"
+                 STDERR "obstacles[0].radius")
+  sbmpc_cli_test(help EXIT 0 ARGS "--help")
+  foreach(case wrong_input_length missing_integrator bad_duration)
+    set(text_wrong_input_length "controls[1].input: expected an array of 2 numbers")
+    set(text_missing_integrator "integrator: required field missing")
+    set(text_bad_duration "controls[0].duration: must be a whole multiple")
+    sbmpc_cli_test(reject-controls-${case} EXIT 2
+                   ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${SBMPC_CLI_DATA}/malformed/controls/${case}.json"
+                   STDERR "${text_${case}}")
+  endforeach()
+
+  # Planning outcomes: 0 success, 1 no_path / limit_reached with the result still written.
+  sbmpc_cli_test(plan-success EXIT 0 ARGS "plan|${SBMPC_CLI_DATA}/cli/open_water.json|-o|${SBMPC_CLI_WORK}/plan-success/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/plan-success/r.json CHECKS "status=success|model=kinematic2d|scenario=cli/open-water")
+  sbmpc_cli_test(plan-stdout EXIT 0 ARGS "plan|${SBMPC_CLI_DATA}/cli/open_water.json" STDOUT_JSON)
+  sbmpc_cli_test(plan-no-path EXIT 1 ARGS "plan|${SBMPC_CLI_DATA}/cli/no_path.json|-o|${SBMPC_CLI_WORK}/plan-no-path/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/plan-no-path/r.json CHECKS "status=no_path")
+  sbmpc_cli_test(plan-limit EXIT 1 ARGS "plan|${SBMPC_CLI_DATA}/cli/limit.json|-o|${SBMPC_CLI_WORK}/plan-limit/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/plan-limit/r.json CHECKS "status=limit_reached")
+  sbmpc_cli_test(plan-table-4.3 EXIT 0
+                 ARGS "plan|${SBMPC_CLI_DATA}/cli/table-4.3-000.json|-o|${SBMPC_CLI_WORK}/plan-table-4.3/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/plan-table-4.3/r.json CHECKS "status=success|integrator=euler")
+
+  # A plan's own result replays with no violation into the goal.
+  foreach(s cli/open_water cli/table-4.3-000)
+    string(REPLACE "/" "-" tag "${s}")
+    add_test(NAME cli:replay-${tag}
+             COMMAND ${CMAKE_COMMAND} -DSBMPC=$<TARGET_FILE:sbmpc_cli> -DSCENARIO=${SBMPC_CLI_DATA}/${s}.json
+                     -DWORK_DIR=${SBMPC_CLI_WORK}/replay-${tag} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_and_replay.cmake)
+  endforeach()
+  # Simulate exits 0 when it ran, also when the controls break a constraint.
+  sbmpc_cli_test(simulate-violation EXIT 0
+                 ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${SBMPC_CLI_DATA}/cli/controls_input_violation.json|-o|${SBMPC_CLI_WORK}/simulate-violation/s.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/simulate-violation/s.json
+                 CHECKS "status=simulated|violation.kind=input_bounds|violation.t=1.0|goal_reached=OFF")
+
+  # Batch: 0 all success, 1 some not success, 2 any rejected (the others still written).
+  sbmpc_cli_test(batch-all-success EXIT 0
+                 ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json|${SBMPC_CLI_DATA}/cli/table-4.3-000.json|--out|${SBMPC_CLI_WORK}/batch-all-success|--jobs|2"
+                 JSON_FILE ${SBMPC_CLI_WORK}/batch-all-success/table-4.3-000.json CHECKS "status=success")
+  sbmpc_cli_test(batch-some-fail EXIT 1
+                 ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json|${SBMPC_CLI_DATA}/cli/limit.json|--out|${SBMPC_CLI_WORK}/batch-some-fail"
+                 JSON_FILE ${SBMPC_CLI_WORK}/batch-some-fail/limit.json CHECKS "status=limit_reached")
+  sbmpc_cli_test(batch-rejected EXIT 2
+                 ARGS "batch|${SBMPC_CLI_DATA}/malformed/negative_radius.json|${SBMPC_CLI_DATA}/cli/open_water.json|${SBMPC_CLI_WORK}/batch-rejected/missing.json|--out|${SBMPC_CLI_WORK}/batch-rejected|--jobs|1"
+                 STDERR "obstacles[0].radius: must be >= 0"
+                 JSON_FILE ${SBMPC_CLI_WORK}/batch-rejected/open_water.json CHECKS "status=success")
+  sbmpc_cli_test(batch-same-stems EXIT 0
+                 ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json|${SBMPC_CLI_DATA}/cli/same-stem/open_water.json|--out|${SBMPC_CLI_WORK}/batch-same-stems"
+                 JSON_FILE ${SBMPC_CLI_WORK}/batch-same-stems/same-stem_open_water.json
+                 CHECKS "status=success|scenario=cli/same-stem/open-water")
+endif()

@@ -13,7 +13,10 @@
 ///  - `Vec<state_dim> step(const Vec<state_dim>& x, const Vec<input_dim>& u, double dt) const;`
 ///    a discrete one-step map used instead of the integrator (discrete models);
 ///  - `bool valid(const Vec<state_dim>& x) const;` an extra guard evaluated at
-///    every integration step (e.g. the theta = +-90 deg singularity of eq. 2.9).
+///    every integration step (e.g. the theta = +-90 deg singularity of eq. 2.9);
+///  - `Vec<state_dim> grid_resolution(double position_resolution) const;` the
+///    model's implicit-grid cell sizes when the user gives one number (the
+///    dissertation's "grid 0.1 m"): which coordinates are gridded and how.
 /// Models are immutable during planning and must be safe to call from
 /// several threads when several planners share one model.
 #include <sbmpc/core/types.hpp>
@@ -54,5 +57,19 @@ template <class M>
 concept GuardedModel = DynamicsModel<M> && requires(const M& m, const StateOf<M>& x) {
   { m.valid(x) } -> std::convertible_to<bool>;
 };
+
+/// A model that says how a single grid resolution maps onto its coordinates.
+template <class M>
+concept GridAwareModel = DynamicsModel<M> && requires(const M& m, double r) {
+  { m.grid_resolution(r) } -> std::convertible_to<StateOf<M>>;
+};
+
+/// Per-coordinate grid resolution for one number `r`: the model's own mapping
+/// when it has one, else `r` for every coordinate.
+template <DynamicsModel M>
+[[nodiscard]] StateOf<M> default_grid_resolution(const M& model, double r) {
+  if constexpr (GridAwareModel<M>) return model.grid_resolution(r);
+  else return StateOf<M>::Constant(r);
+}
 
 }  // namespace sbmpc

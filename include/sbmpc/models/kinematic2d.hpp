@@ -21,6 +21,12 @@ struct Kinematic2D {
   }
   [[nodiscard]] Vec<2> position(const State& x) const { return x.head<2>(); }
 
+  /// "Grid 0.1 m" (Table 4.2) grids x and y; psi is not gridded (0 excludes it),
+  /// so one node per position cell whatever the heading.
+  [[nodiscard]] State grid_resolution(double position_resolution) const {
+    return State(position_resolution, position_resolution, 0.0);
+  }
+
   /// x, y in [-5, 30] m, psi in [-2 pi, 2 pi] (the public Table 4.3 scenarios' choice).
   [[nodiscard]] Bounds<3> default_state_bounds() const {
     constexpr double two_pi = 2.0 * std::numbers::pi;

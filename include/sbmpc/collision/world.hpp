@@ -1,0 +1,175 @@
+#pragma once
+/// \file
+/// The obstacle world: spheres, yawed boxes and extruded polygons, checked
+/// against the vehicle sphere at a point or swept along a straight segment
+/// (two consecutive integration states, sec. 3.3 of the dissertation).
+///
+/// Two query paths answer the same question:
+///  - the fast path (`point_free`, `segment_free`): a uniform grid over the
+///    obstacles' inflated bounding boxes as broad phase, closed-form exact
+///    distances as narrow phase; allocation-free, no virtual calls;
+///  - the reference path (`point_free_fcl`, `segment_free_fcl`): FCL shapes
+///    held in an FCL DynamicAABBTree broad-phase manager. Slower (~100+ ns of
+///    fixed cost per query), used to validate the fast path and as a general
+///    geometry engine.
+///
+/// This header does not include FCL (pimpl); the templated core can use a
+/// World through the CollisionChecker concept without seeing FCL.
+///
+/// Extending the obstacle set (e.g. a `Heightmap` terrain mesh): add the
+/// aggregate below and to the `Obstacle` variant, then in world.cpp give it
+/// a bounding box, an exact (or conservative) narrow-phase routine with its
+/// own kind tag in the grid, and an FCL geometry (a BVHModel for a mesh).
+/// No World member signature changes.
+#include <sbmpc/collision/concepts.hpp>
+#include <sbmpc/core/types.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <concepts>
+#include <cstddef>
+#include <memory>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+namespace sbmpc::collision {
+
+/// A sphere (a circle of `radius` around (x, y) in a 2D world, z ignored).
+struct Sphere {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+/// A box with full edge lengths `size`, rotated by `yaw` [rad] about z
+/// around its center (a rectangle in a 2D world, z ignored).
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< full edge lengths
+  double yaw = 0.0;
+};
+
+/// A simple polygon (convex or not, either winding, no repeated closing
+/// vertex needed) in the x-y plane, extruded over z in [z_min, z_max] in a
+/// 3D world; the z range is ignored in a 2D world.
+struct Polygon {
+  std::vector<Eigen::Vector2d> vertices;
+  double z_min = 0.0;
+  double z_max = 0.0;
+};
+
+/// Any obstacle. New alternatives may be appended in later versions.
+using Obstacle = std::variant<Sphere, Box, Polygon>;
+
+namespace detail {
+template <class D>
+void matrix_base_probe(const Eigen::MatrixBase<D>&);
+}  // namespace detail
+
+/// A fixed-size Eigen column-vector expression of size 2 or 3.
+template <class T>
+concept PositionExpression = requires(const T& t) { detail::matrix_base_probe(t); } &&
+                             T::ColsAtCompileTime == 1 &&
+                             (T::RowsAtCompileTime == 2 || T::RowsAtCompileTime == 3);
+
+/// The obstacle set of a scenario plus the vehicle radius, answering
+/// "is the vehicle sphere free here / along this segment" queries.
+///
+/// Semantics: a query is *not free* when the distance from the point (or
+/// from the segment a -> b) to some obstacle is <= vehicle_radius
+/// (touching counts as collision). In a 2D world (dimension 2) obstacles
+/// are infinite prisms along z; 3D queries on a 2D world use only (x, y).
+/// In a 3D world a 2D query is evaluated in the plane z = 0.
+///
+/// Thread safety: the const queries may be called concurrently from any
+/// number of threads. add() and remove() must not run concurrently with
+/// anything else on the same World. The first query after add()/remove()
+/// rebuilds the broad phase (under an internal lock, allocates); later
+/// fast-path queries do not allocate. A moved-from World may only be
+/// destroyed or assigned to.
+class World {
+ public:
+  /// \param dimension 2 (planar world, obstacles extruded infinitely in z) or 3.
+  /// \param vehicle_radius radius of the vehicle sphere [m], >= 0.
+  /// \throws std::invalid_argument on a bad dimension or radius.
+  explicit World(int dimension, double vehicle_radius = 0.0);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Adds an obstacle and returns its id (ids are never reused).
+  /// \throws std::invalid_argument on a negative or non-finite size, a
+  ///         polygon with < 3 vertices, zero area or self-intersections, or
+  ///         (3D world) z_min > z_max.
+  std::size_t add(const Obstacle& obstacle);
+  /// Removes obstacle `id`. \throws std::out_of_range if there is none.
+  void remove(std::size_t id);
+  /// Number of obstacles currently in the world.
+  [[nodiscard]] std::size_t size() const;
+  /// True if `id` names an obstacle currently in the world.
+  [[nodiscard]] bool contains(std::size_t id) const;
+  /// The obstacle `id` as it was added. \throws std::out_of_range.
+  [[nodiscard]] const Obstacle& obstacle(std::size_t id) const;
+  /// Axis-aligned bounds of obstacle `id`, inflated by the vehicle radius.
+  /// In a 2D world the z extent is (-inf, +inf). \throws std::out_of_range.
+  [[nodiscard]] Eigen::AlignedBox3d bounds(std::size_t id) const;
+
+  [[nodiscard]] int dimension() const;
+  [[nodiscard]] double vehicle_radius() const;
+
+  /// \return true if the vehicle sphere at `p` touches no obstacle (fast path).
+  [[nodiscard]] bool point_free(const Eigen::Vector2d& p) const;
+  [[nodiscard]] bool point_free(const Eigen::Vector3d& p) const;
+  /// \return true if the vehicle sphere swept along the straight segment
+  ///         a -> b touches no obstacle (fast path, exact).
+  [[nodiscard]] bool segment_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  [[nodiscard]] bool segment_free(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  /// Reference answers computed by FCL (fcl::collide through the broad-phase
+  /// manager). The query shape is a sphere (point) or a capsule (segment)
+  /// of radius max(vehicle_radius, thin_radius): for a point vehicle the
+  /// capsule is 1e-7 m thick, so FCL may report contact up to that much
+  /// early. FCL's GJK tolerance (1e-6) bounds the rest of the difference.
+  /// Thread-safe; per-thread query objects are reused, never re-created.
+  [[nodiscard]] bool point_free_fcl(const Eigen::Vector2d& p) const;
+  [[nodiscard]] bool point_free_fcl(const Eigen::Vector3d& p) const;
+  [[nodiscard]] bool segment_free_fcl(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  [[nodiscard]] bool segment_free_fcl(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  /// Radius of the FCL query shape used for a point vehicle (see above).
+  static constexpr double thin_radius = 1e-7;
+
+  /// Any fixed-size 2- or 3-vector expression (e.g. `x.head<2>()`, `a + b`),
+  /// evaluated into a Vec<N> and passed to the overloads above.
+  template <PositionExpression P>
+  [[nodiscard]] bool point_free(const P& p) const {
+    return point_free(Vec<P::RowsAtCompileTime>(p));
+  }
+  template <PositionExpression A, PositionExpression B>
+    requires(A::RowsAtCompileTime == B::RowsAtCompileTime)
+  [[nodiscard]] bool segment_free(const A& a, const B& b) const {
+    return segment_free(Vec<A::RowsAtCompileTime>(a), Vec<A::RowsAtCompileTime>(b));
+  }
+  template <PositionExpression P>
+  [[nodiscard]] bool point_free_fcl(const P& p) const {
+    return point_free_fcl(Vec<P::RowsAtCompileTime>(p));
+  }
+  template <PositionExpression A, PositionExpression B>
+    requires(A::RowsAtCompileTime == B::RowsAtCompileTime)
+  [[nodiscard]] bool segment_free_fcl(const A& a, const B& b) const {
+    return segment_free_fcl(Vec<A::RowsAtCompileTime>(a), Vec<A::RowsAtCompileTime>(b));
+  }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// sbmpc::Vec<2> / Vec<3> are these very types, so the overloads above serve both.
+static_assert(std::is_same_v<Vec<2>, Eigen::Vector2d> && std::is_same_v<Vec<3>, Eigen::Vector3d>);
+static_assert(CollisionChecker<World, 2> && CollisionChecker<World, 3>);
+
+}  // namespace sbmpc::collision

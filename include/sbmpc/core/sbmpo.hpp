@@ -1,0 +1,520 @@
+#pragma once
+/// \file
+/// Sampling Based Model Predictive Optimization (SBMPO), Algorithms 2 and 3
+/// of the dissertation: an LPA*-style search over the graph made by
+/// integrating Halton input samples through a model, with an implicit state
+/// grid keeping one node per cell.
+///
+/// Design (how plans stay executable):
+///  - Every node holds the exact continuous state reached by integrating its
+///    best predecessor's state with the edge's input; states are never
+///    snapped to cell centres. Each edge stores the exact end state it reaches.
+///  - Invariant: every stored edge was integrated from the *current* state of
+///    its source node, and a node's state is the end state of its best
+///    incoming edge. Following best predecessors from the goal therefore
+///    yields a control sequence whose open-loop replay reproduces the nodes'
+///    states bit for bit.
+///  - Before a node is expanded, a cheaper edge into its cell replaces its
+///    state (Fig. 3.7). Once expanded, its out-edges start from its state, so
+///    only incoming edges that reach exactly that state take part in rhs
+///    (eq. 3.6); the others are kept dormant. (With a model whose states are
+///    path-independent, e.g. a lattice, every edge is exact and the search is
+///    plain LPA*.) An expanded node changes state only when its best incoming
+///    edge disappears (world change, or its source's own state changed): then
+///    its out-edges are removed (UpdateVertex on each old successor, which may
+///    cascade), its dormant in-edges wake up, g is reset to infinity and it
+///    is queued for expansion from its new state.
+///  - The goal region is one virtual node. The goal test runs at every
+///    integration step; an edge that enters the region ends there, so the
+///    last control of a plan may be shorter than control_period (a whole
+///    number of integration steps).
+///  - Edges leaving the state bounds, failing the model's guard, or whose
+///    swept segment between two consecutive integration states is not
+///    collision-free are dropped (Alg. 3).
+///  - Changes of the world (obstacles added or removed) are applied with
+///    on_world_changed(): edges near the change are re-derived and LPA*
+///    UpdateVertex repairs g/rhs; replan() then continues the search.
+/// The workspace (node and edge pools, heap, grid) is owned by the planner
+/// and reused by the next plan(): no allocation per expansion once warm.
+/// One planner per thread; models and checkers may be shared between planners.
+#include <sbmpc/collision/concepts.hpp>
+#include <sbmpc/core/cost.hpp>
+#include <sbmpc/core/indexed_heap.hpp>
+#include <sbmpc/core/integrate.hpp>
+#include <sbmpc/core/state_grid.hpp>
+#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/sampling/halton.hpp>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sbmpc {
+
+/// Check settings at the configuration boundary; throws std::invalid_argument naming the field.
+template <int S>
+void validate(const Settings<S>& s) {
+  auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
+  if (s.branching < 1) fail("branching: must be >= 1");
+  if (!(s.integration_step > 0.0) || !std::isfinite(s.integration_step)) fail("integration_step: must be > 0");
+  if (!(s.control_period >= s.integration_step) || !std::isfinite(s.control_period))
+    fail("control_period: must be >= integration_step");
+  const double ratio = s.control_period / s.integration_step;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+    fail("control_period: must be a whole multiple of integration_step");
+  if (!(s.g_weight >= 0.0) || !std::isfinite(s.g_weight)) fail("g_weight: must be finite and >= 0");
+  if (!(s.h_weight >= 0.0) || !std::isfinite(s.h_weight)) fail("h_weight: must be finite and >= 0");
+  if (std::isnan(s.time_limit)) fail("time_limit: NaN");
+  for (int i = 0; i < S; ++i)
+    if (std::isnan(s.grid_resolution[i])) fail("grid_resolution: NaN");
+}
+
+/// The SBMPO planner.
+/// \tparam M model (DynamicsModel), \tparam Checker CollisionChecker for M's positions,
+/// \tparam Cost CostModel, \tparam H Heuristic admissible for Cost.
+template <DynamicsModel M, class Checker, class Cost = DistanceCost, class H = DistanceHeuristic>
+  requires CollisionChecker<Checker, M::position_dim> && CostModel<Cost, M> && Heuristic<H, M>
+class Sbmpo {
+ public:
+  static constexpr int S = M::state_dim;
+  static constexpr int I = M::input_dim;
+  static constexpr int P = M::position_dim;
+  using State = Vec<S>;
+  using Input = Vec<I>;
+  using Position = Vec<P>;
+  using PlanType = Plan<S, I>;
+  using Region = Eigen::AlignedBox<double, P>;
+
+  /// One planning query.
+  struct Problem {
+    State start = State::Zero();
+    Goal<P> goal{};
+    Bounds<S> state_bounds{};
+    Bounds<I> input_bounds{};
+  };
+
+  /// \param model and \param checker are referenced, not copied: keep them alive.
+  Sbmpo(const M& model, const Checker& checker, const Settings<S>& settings, Cost cost = {}, H heuristic = {})
+      : model_(&model), checker_(&checker), settings_(settings), cost_(cost), heuristic_(heuristic) {
+    validate(settings_);
+    grid_.set_resolution(settings_.grid_resolution);
+  }
+
+  [[nodiscard]] const Settings<S>& settings() const { return settings_; }
+
+  /// Plan from scratch (reusing the workspace's memory).
+  [[nodiscard]] PlanType plan(const Problem& problem) {
+    reset(problem);
+    return replan();
+  }
+
+  /// Obstacles changed inside `region` (inflated by the vehicle radius): re-derive the
+  /// out-edges of every expanded node within `reach` of the region (all nodes when
+  /// reach is infinite), drop edges that are now blocked, add those that are now free,
+  /// and repair g/rhs with UpdateVertex. Call replan() afterwards.
+  void on_world_changed(const Region& region, double reach = infinity) {
+    const auto count = static_cast<std::uint32_t>(nodes_.size());
+    for (std::uint32_t v = first_real; v < count; ++v) {
+      Node& n = nodes_[v];
+      if (!n.expanded) continue;
+      if (std::isfinite(reach) && region.exteriorDistance(model_->position(n.x)) > reach) continue;
+      rederive_edges(v);
+    }
+    drain_pending();
+  }
+
+  /// Continue the search on the current graph (after plan() or on_world_changed()).
+  [[nodiscard]] PlanType replan() {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanType out;
+    expansions_ = 0;
+    stats_ = {};
+    out.status = compute_shortest_path(t0);
+    out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.expansions = expansions_;
+    out.nodes = nodes_.size() - first_real;
+    if (out.status == PlanStatus::success) extract(out);
+    return out;
+  }
+
+  /// Work counters of the last plan()/replan() call (for benchmarks and tuning).
+  struct Stats {
+    std::size_t generations = 0;    ///< Generate Neighbors calls (first and repeated expansions)
+    std::size_t state_changes = 0;  ///< nodes that took a new state from a new best predecessor
+    std::size_t edges_removed = 0;  ///< out-edges dropped because their source's state changed
+  };
+  [[nodiscard]] const Stats& stats() const { return stats_; }
+
+  /// Nodes currently in the graph (for tests and statistics).
+  [[nodiscard]] std::size_t node_count() const { return nodes_.size() - first_real; }
+  /// Occupied grid cells; equals node_count() (one node per cell) plus nothing else.
+  [[nodiscard]] const StateGrid<S>& grid() const { return grid_; }
+  /// The exact state held by node `i` (i in [0, node_count())).
+  [[nodiscard]] const State& node_state(std::size_t i) const { return nodes_[i + first_real].x; }
+  /// The input samples used at every expansion (first `branching` Halton points).
+  [[nodiscard]] const std::vector<Input>& samples() const { return samples_; }
+
+ private:
+  static constexpr std::uint32_t npos = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::uint32_t goal_id = 0;
+  static constexpr std::uint32_t start_id = 1;
+  static constexpr std::uint32_t first_real = 1;  ///< node 0 is the virtual goal
+
+  struct Node {
+    State x;
+    double g = infinity;
+    double rhs = infinity;
+    double h = 0.0;
+    std::uint32_t best_in = npos;    ///< edge defining rhs (eq. 3.6)
+    std::uint32_t first_in = npos;   ///< PRED list
+    std::uint32_t first_out = npos;  ///< SUCC list
+    bool expanded = false;           ///< out-edges generated from the current state
+    bool stale = false;              ///< lost its best in-edge while expanded; awaiting invalidation
+  };
+  struct Edge {
+    std::uint32_t from = npos, to = npos;
+    std::uint32_t sample = 0;  ///< index into samples_
+    std::uint32_t steps = 0;   ///< integration steps (fewer than per-edge when it ends in the goal)
+    double cost = 0.0;
+    std::uint32_t prev_in = npos, next_in = npos, prev_out = npos, next_out = npos;
+    bool usable = true;        ///< takes part in rhs: target unexpanded, or end == target state
+    State end = State::Zero(); ///< exact state reached
+  };
+  /// Outcome of integrating one sample from a state (Alg. 3 lines 3-9).
+  struct Rollout {
+    bool valid = false;
+    bool goal = false;
+    std::uint32_t steps = 0;
+    double cost = 0.0;
+    State end = State::Zero();
+  };
+
+  void reset(const Problem& problem) {
+    if (!problem.input_bounds.finite()) throw std::invalid_argument("input_bounds: must be finite for sampling");
+    problem_ = problem;
+    samples_.resize(static_cast<std::size_t>(settings_.branching));
+    HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
+    sampler.generate(problem_.input_bounds, samples_);
+    steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
+    nodes_.clear();
+    edges_.clear();
+    free_edge_ = npos;
+    heap_.clear();
+    grid_.clear();
+    pending_.clear();
+    expansions_ = 0;
+    Node goal;
+    goal.x = problem.start;
+    nodes_.push_back(goal);
+    Node start;
+    start.x = problem.start;
+    start.rhs = 0.0;
+    start.h = heuristic_.estimate(*model_, start.x, problem_.goal);
+    nodes_.push_back(start);
+    grid_.find_or_insert(grid_.cell_of(start.x), start_id);
+    if (problem_.goal.contains(model_->position(start.x))) {
+      // Start already in the goal region: the empty plan.
+      add_edge(start_id, goal_id, 0, 0, 0.0, start.x);
+      update_vertex(goal_id);
+    }
+    update_vertex(start_id);
+  }
+
+  [[nodiscard]] Key key(const Node& n) const {
+    const double m = std::min(n.g, n.rhs);
+    return {settings_.g_weight * m + settings_.h_weight * n.h, m};  // eq. 3.7
+  }
+
+  // --- Algorithm 2 -----------------------------------------------------------
+  PlanStatus compute_shortest_path(std::chrono::steady_clock::time_point t0) {
+    const bool timed = settings_.time_limit > 0.0;
+    for (;;) {
+      const Node& goal = nodes_[goal_id];
+      if (!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) break;
+      if (heap_.empty()) break;
+      if (expansions_ >= settings_.max_expansions) return PlanStatus::limit_reached;
+      if (timed && (expansions_ & 15u) == 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > settings_.time_limit)
+        return PlanStatus::limit_reached;
+      ++expansions_;
+      const std::uint32_t v = heap_.top();
+      if (!nodes_[v].expanded && v != goal_id) generate_neighbors(v);
+      Node& best = nodes_[v];
+      if (best.g > best.rhs) {
+        best.g = best.rhs;
+        heap_.remove(v);
+        for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex(edges_[e].to);
+      } else {
+        best.g = infinity;
+        for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex(edges_[e].to);
+        update_vertex(v);
+      }
+      drain_pending();
+    }
+    return std::isfinite(nodes_[goal_id].g) ? PlanStatus::success : PlanStatus::no_path;
+  }
+
+  /// UpdateVertex of LPA*: recompute rhs (eq. 3.6) and the node's queue membership.
+  void update_vertex(std::uint32_t v) {
+    Node& n = nodes_[v];
+    if (n.stale) return;  // drain_pending() updates it after the invalidation
+    if (v != start_id) {
+      double rhs = infinity;
+      std::uint32_t best = npos;
+      for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
+        const Edge& ed = edges_[e];
+        if (!ed.usable || nodes_[ed.from].stale) continue;
+        const double val = nodes_[ed.from].g + ed.cost;
+        if (val < rhs) {
+          rhs = val;
+          best = e;
+        }
+      }
+      // Keep the current best predecessor on ties: no needless state change.
+      if (n.best_in != npos && best != npos && best != n.best_in && !nodes_[edges_[n.best_in].from].stale &&
+          nodes_[edges_[n.best_in].from].g + edges_[n.best_in].cost == rhs)
+        best = n.best_in;
+      n.rhs = rhs;
+      if (best != n.best_in) {
+        n.best_in = best;
+        if (best != npos) set_state(v, edges_[best].end);
+      }
+    }
+    if (n.g != n.rhs) heap_.push_or_update(v, key(n));
+    else heap_.remove(v);
+  }
+
+  /// A node takes the state its best incoming edge reaches (Fig. 3.7 replacement).
+  /// Only unexpanded nodes get here with a different state (expanded nodes'
+  /// usable in-edges all end at their state), so no out-edge depends on it.
+  void set_state(std::uint32_t v, const State& x) {
+    Node& n = nodes_[v];
+    if (x == n.x) return;
+    ++stats_.state_changes;
+    n.x = x;
+    n.h = v == goal_id ? 0.0 : heuristic_.estimate(*model_, x, problem_.goal);
+    if (n.first_out != npos) invalidate(v);  // defensive: keep the invariant whatever happens
+  }
+
+  /// Schedule an expanded node whose state can no longer be kept.
+  void invalidate(std::uint32_t v) {
+    Node& n = nodes_[v];
+    if (n.stale) return;
+    n.stale = true;
+    pending_.push_back(v);
+  }
+
+  /// Invalidate scheduled nodes: remove their out-edges, wake their dormant
+  /// in-edges and queue them for expansion from their new state.
+  void drain_pending() {
+    while (!pending_.empty()) {
+      const std::uint32_t v = pending_.back();
+      pending_.pop_back();
+      std::uint32_t e = nodes_[v].first_out;
+      nodes_[v].first_out = npos;
+      while (e != npos) {
+        const std::uint32_t next = edges_[e].next_out;
+        const std::uint32_t to = edges_[e].to;
+        unlink_in(e);
+        free_edge(e);
+        ++stats_.edges_removed;
+        update_vertex(to);
+        e = next;
+      }
+      Node& n = nodes_[v];
+      n.stale = false;
+      n.expanded = false;
+      n.g = infinity;
+      n.best_in = npos;
+      for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) edges_[e].usable = true;
+      update_vertex(v);
+    }
+  }
+
+  // --- Algorithm 3 -----------------------------------------------------------
+  /// Integrate sample `s` from `x` for one control period, checking bounds, the
+  /// model guard and the swept segment at every step; stop early in the goal.
+  [[nodiscard]] Rollout rollout(const State& x0, std::uint32_t s) const {
+    Rollout r;
+    const Input& u = samples_[s];
+    const double dt = settings_.integration_step;
+    State x = x0;
+    Position p = model_->position(x);
+    for (std::uint32_t k = 1; k <= steps_per_edge_; ++k) {
+      const State xn = integrate_step(*model_, settings_.integrator, x, u, dt);
+      if (!problem_.state_bounds.contains(xn)) return r;
+      if constexpr (GuardedModel<M>) {
+        if (!model_->valid(xn)) return r;
+      }
+      const Position pn = model_->position(xn);
+      if (!checker_->segment_free(p, pn)) return r;
+      r.cost += cost_.step_cost(*model_, x, xn, u, dt);
+      x = xn;
+      p = pn;
+      if (problem_.goal.contains(pn)) {
+        r.goal = true;
+        r.steps = k;
+        break;
+      }
+    }
+    if (!r.goal) r.steps = steps_per_edge_;
+    r.valid = true;
+    r.end = x;
+    return r;
+  }
+
+  /// Target node of a valid rollout from node v: the goal, an existing node in
+  /// the end state's cell, or a new node; npos for a self-loop into v's own cell.
+  std::uint32_t target_of(const Rollout& r, const typename StateGrid<S>::Cell& own_cell) {
+    if (r.goal) return goal_id;
+    const auto cell = grid_.cell_of(r.end);
+    if (cell == own_cell) return npos;
+    const auto fresh = static_cast<std::uint32_t>(nodes_.size());
+    const std::uint32_t w = grid_.find_or_insert(cell, fresh);
+    if (w == fresh) {
+      Node n;
+      n.x = r.end;
+      n.h = heuristic_.estimate(*model_, r.end, problem_.goal);
+      nodes_.push_back(n);
+    }
+    return w;
+  }
+
+  void generate_neighbors(std::uint32_t v) {
+    // From now on only in-edges reaching exactly this state define rhs.
+    for (std::uint32_t e = nodes_[v].first_in; e != npos; e = edges_[e].next_in)
+      edges_[e].usable = e == nodes_[v].best_in || edges_[e].end == nodes_[v].x;
+    nodes_[v].expanded = true;
+    const auto own_cell = grid_.cell_of(nodes_[v].x);
+    for (std::uint32_t s = 0; s < samples_.size(); ++s) {
+      const Rollout r = rollout(nodes_[v].x, s);
+      if (!r.valid) continue;
+      const std::uint32_t w = target_of(r, own_cell);
+      if (w == npos) continue;
+      add_edge(v, w, s, r.steps, r.cost, r.end);
+    }
+    ++stats_.generations;
+  }
+
+  /// Re-derive node v's out-edges after a world change; update changed targets.
+  void rederive_edges(std::uint32_t v) {
+    const auto own_cell = grid_.cell_of(nodes_[v].x);
+    for (std::uint32_t s = 0; s < samples_.size(); ++s) {
+      std::uint32_t old = npos;
+      for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out)
+        if (edges_[e].sample == s) old = e;
+      const Rollout r = rollout(nodes_[v].x, s);
+      if (old != npos) {
+        if (r.valid && r.steps == edges_[old].steps && r.cost == edges_[old].cost) continue;  // unchanged
+        const std::uint32_t to = edges_[old].to;
+        unlink_out(old);
+        unlink_in(old);
+        free_edge(old);
+        update_vertex(to);
+      }
+      if (!r.valid) continue;
+      const std::uint32_t w = target_of(r, own_cell);
+      if (w == npos) continue;
+      add_edge(v, w, s, r.steps, r.cost, r.end);
+      update_vertex(w);
+    }
+  }
+
+  // --- edge pool ---------------------------------------------------------------
+  void add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
+                const State& end) {
+    std::uint32_t e;
+    if (free_edge_ != npos) {
+      e = free_edge_;
+      free_edge_ = edges_[e].next_out;
+    } else {
+      e = static_cast<std::uint32_t>(edges_.size());
+      edges_.emplace_back();
+    }
+    Edge& ed = edges_[e];
+    const Node& target = nodes_[to];
+    ed = Edge{from, to, sample, steps, cost, npos, target.first_in, npos, nodes_[from].first_out,
+              !target.expanded || end == target.x, end};
+    if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
+    nodes_[to].first_in = e;
+    if (ed.next_out != npos) edges_[ed.next_out].prev_out = e;
+    nodes_[from].first_out = e;
+  }
+  void unlink_in(std::uint32_t e) {
+    Edge& ed = edges_[e];
+    if (ed.prev_in != npos) edges_[ed.prev_in].next_in = ed.next_in;
+    else nodes_[ed.to].first_in = ed.next_in;
+    if (ed.next_in != npos) edges_[ed.next_in].prev_in = ed.prev_in;
+    Node& target = nodes_[ed.to];
+    if (target.best_in == e) {
+      target.best_in = npos;
+      if (target.expanded) invalidate(ed.to);  // its state came from this edge
+    }
+  }
+  void unlink_out(std::uint32_t e) {
+    Edge& ed = edges_[e];
+    if (ed.prev_out != npos) edges_[ed.prev_out].next_out = ed.next_out;
+    else nodes_[ed.from].first_out = ed.next_out;
+    if (ed.next_out != npos) edges_[ed.next_out].prev_out = ed.prev_out;
+  }
+  void free_edge(std::uint32_t e) {
+    edges_[e].from = edges_[e].to = npos;
+    edges_[e].next_out = free_edge_;
+    free_edge_ = e;
+  }
+
+  // --- result ----------------------------------------------------------------
+  void extract(PlanType& out) {
+    // Walk best predecessors back from the goal (bounded: costs are >= 0).
+    std::vector<std::uint32_t>& path = path_;
+    path.clear();
+    for (std::uint32_t v = goal_id; v != start_id;) {
+      const std::uint32_t e = nodes_[v].best_in;
+      if (e == npos || path.size() > nodes_.size()) {
+        out.status = PlanStatus::no_path;  // cannot happen while the invariants hold
+        return;
+      }
+      path.push_back(e);
+      v = edges_[e].from;
+    }
+    out.controls.reserve(path.size());
+    double t = 0.0;
+    for (auto it = path.rbegin(); it != path.rend(); ++it) {
+      const Edge& ed = edges_[*it];
+      if (ed.steps == 0) continue;  // start inside the goal region
+      const double duration = ed.steps * settings_.integration_step;
+      out.controls.push_back({t, duration, samples_[ed.sample]});
+      t += duration;
+    }
+    out.cost = nodes_[goal_id].g;
+    out.trajectory = simulate(*model_, settings_.integrator, settings_.integration_step, problem_.start, out.controls);
+    out.path_length = 0.0;
+    for (std::size_t i = 1; i < out.trajectory.size(); ++i)
+      out.path_length += (model_->position(out.trajectory[i].state) - model_->position(out.trajectory[i - 1].state)).norm();
+  }
+
+  const M* model_;
+  const Checker* checker_;
+  Settings<S> settings_;
+  Cost cost_;
+  H heuristic_;
+  Problem problem_{};
+  std::vector<Input> samples_;
+  std::uint32_t steps_per_edge_ = 0;
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+  std::uint32_t free_edge_ = npos;
+  IndexedHeap heap_;
+  StateGrid<S> grid_;
+  std::vector<std::uint32_t> pending_;
+  std::vector<std::uint32_t> path_;  ///< scratch for extract()
+  std::size_t expansions_ = 0;
+  Stats stats_{};
+};
+
+}  // namespace sbmpc

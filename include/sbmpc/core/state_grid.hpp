@@ -1,0 +1,125 @@
+#pragma once
+/// \file
+/// The implicit state grid (sec. 3.3.1.2): states are quantized per
+/// coordinate, and only occupied cells are stored, in an open-addressing
+/// hash table from cell to node index. At most one node per cell.
+#include <sbmpc/core/types.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace sbmpc {
+
+template <int N>
+class StateGrid {
+ public:
+  using Cell = std::array<std::int32_t, N>;
+  static constexpr std::uint32_t npos = std::numeric_limits<std::uint32_t>::max();
+
+  /// \param resolution cell size per coordinate; <= 0 or infinite excludes the coordinate.
+  explicit StateGrid(const Vec<N>& resolution = Vec<N>::Constant(0.1)) { set_resolution(resolution); }
+
+  void set_resolution(const Vec<N>& resolution) {
+    for (int i = 0; i < N; ++i) {
+      const double r = resolution[i];
+      if (std::isnan(r)) throw std::invalid_argument("grid_resolution: NaN");
+      inv_res_[i] = (r > 0.0 && std::isfinite(r)) ? 1.0 / r : 0.0;
+    }
+  }
+
+  /// The cell of a state: floor(x_i / resolution_i), 0 for excluded coordinates.
+  [[nodiscard]] Cell cell_of(const Vec<N>& x) const {
+    Cell c{};
+    constexpr double lim = 2.0e9;
+    for (int i = 0; i < N; ++i) {
+      const double q = std::floor(x[i] * inv_res_[i]);
+      c[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::clamp(q, -lim, lim));
+    }
+    return c;
+  }
+
+  /// Node index stored for `cell`, or npos.
+  [[nodiscard]] std::uint32_t find(const Cell& cell) const {
+    if (slots_.empty()) return npos;
+    for (std::size_t i = hash(cell) & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.node == npos) return npos;
+      if (s.cell == cell) return s.node;
+    }
+  }
+
+  /// Node index for `cell`; when the cell is empty, stores `new_node` and returns it.
+  std::uint32_t find_or_insert(const Cell& cell, std::uint32_t new_node) {
+    if ((size_ + 1) * 2 > slots_.size()) grow();
+    for (std::size_t i = hash(cell) & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.node == npos) {
+        s.cell = cell;
+        s.node = new_node;
+        ++size_;
+        return new_node;
+      }
+      if (s.cell == cell) return s.node;
+    }
+  }
+
+  /// Number of occupied cells.
+  [[nodiscard]] std::size_t size() const { return size_; }
+
+  /// Forget every cell; keeps capacity.
+  void clear() {
+    if (size_ == 0) return;
+    for (auto& s : slots_) s.node = npos;
+    size_ = 0;
+  }
+
+  /// Make room for n cells without rehashing.
+  void reserve(std::size_t n) {
+    while (slots_.size() < 2 * n) grow();
+  }
+
+  /// Visit every (cell, node) pair.
+  template <class F>
+  void for_each(F&& f) const {
+    for (const auto& s : slots_)
+      if (s.node != npos) f(s.cell, s.node);
+  }
+
+ private:
+  struct Slot {
+    Cell cell{};
+    std::uint32_t node = npos;
+  };
+
+  [[nodiscard]] static std::size_t hash(const Cell& c) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (const std::int32_t v : c) {
+      h ^= static_cast<std::uint32_t>(v);
+      h *= 0xBF58476D1CE4E5B9ULL;
+      h ^= h >> 31;
+    }
+    return static_cast<std::size_t>(h);
+  }
+
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    const std::size_t cap = old.empty() ? 1024 : 2 * old.size();
+    slots_.assign(cap, Slot{});
+    mask_ = cap - 1;
+    size_ = 0;
+    for (const auto& s : old)
+      if (s.node != npos) find_or_insert(s.cell, s.node);
+  }
+
+  Vec<N> inv_res_ = Vec<N>::Zero();
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace sbmpc

@@ -27,6 +27,8 @@
 ///    as MSS has it (the other integrals use w - x q).
 ///  - eps(n) uses |Ct| as printed below eq. 2.26 (MSS: no absolute value); both
 ///    agree for n u >= 0, the model's range.
+///  - No input saturation inside the model (MSS clamps the fins at +-20 deg and
+///    n at 1500 rpm); the planner's input bounds (Table 4.6: +-22 deg) apply.
 ///
 /// u -> 0 guard. eta = 0.012 n / u and eps(n) divide by u, but every term they
 /// enter carries at least one factor u, so the model uses the exact limits

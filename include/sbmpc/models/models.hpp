@@ -4,3 +4,4 @@
 #include <sbmpc/models/kinematic2d.hpp>
 #include <sbmpc/models/nps_auv2_decoupled.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
+#include <sbmpc/models/kinematic3d.hpp>

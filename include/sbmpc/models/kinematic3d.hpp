@@ -1,0 +1,132 @@
+#pragma once
+/// \file
+/// 3-D kinematic AUV model, eq. 2.10:
+///   [x1'; x2'] = [J1(x2) 0; 0 J2(x2)] [v0; w0],
+/// state [x y z phi theta psi] (position x1, Euler angles x2, eqs. 2.3-2.5),
+/// input [u v w p q r] (body linear velocities v0 and angular rates w0, eq. 2.1).
+/// Default bounds from Table 4.5.
+///
+/// Signs. The text of eq. 2.7 (as extracted) reads
+///   J1 = [ cT cS,  sF sT cS - cF sS,  cF sT cS - sF sS ;
+///          cT sS,  sF sT sS - cF cS,  cF sT sS - sF cS ;
+///          sT,     sF cT,             cF cT            ]
+/// (c = cos, s = sin, F = phi, T = theta, S = psi), which is not a rotation
+/// (its second column has squared norm 1 - sin(2 phi) sin(theta) sin(2 psi)).
+/// The extraction garbles signs; we use
+/// the standard SNAME / Fossen ZYX (yaw-pitch-roll) body-to-world rotation
+/// J1 = Rz(psi) Ry(theta) Rx(phi), which differs from the text in three
+/// entries: J1(0,2) = cF sT cS + sF sS, J1(1,1) = sF sT sS + cF cS, J1(2,0) = -sT.
+/// Eq. 2.9 as extracted matches the standard Euler-rate matrix
+///   J2 = [1, sF tT, cF tT; 0, cF, -sF; 0, sF / cT, cF / cT]   (t = tan),
+/// used unchanged. J2 is singular at theta = +-90 deg (noted after eq. 2.11).
+///
+/// Frames. These are the kinematics between two right-handed frames and hold
+/// whether world z points up or down. Table 4.5 has z in [-20, 0] m (depth
+/// below the surface is negative), so read z as "up": at zero angles w > 0
+/// increases z, and theta > 0 gives z' = -u sin(theta) (nose down).
+#include <sbmpc/models/concepts.hpp>
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <numbers>
+
+namespace sbmpc::models {
+
+struct Kinematic3D {
+  static constexpr int state_dim = 6;
+  static constexpr int input_dim = 6;
+  static constexpr int position_dim = 3;
+  using State = Vec<6>;
+  using Input = Vec<6>;
+
+  /// Guard margin: valid() rejects |theta| >= 85 deg, 5 deg short of the
+  /// J2 singularity (eq. 2.9).
+  static constexpr double max_abs_pitch = 85.0 * std::numbers::pi / 180.0;
+
+  /// J1 of eq. 2.7: body-to-world rotation Rz(psi) Ry(theta) Rx(phi).
+  [[nodiscard]] static Eigen::Matrix3d rotation(double phi, double theta, double psi) {
+    const double sf = std::sin(phi), cf = std::cos(phi);
+    const double st = std::sin(theta), ct = std::cos(theta);
+    const double ss = std::sin(psi), cs = std::cos(psi);
+    Eigen::Matrix3d r;
+    r << ct * cs, sf * st * cs - cf * ss, cf * st * cs + sf * ss,  //
+        ct * ss, sf * st * ss + cf * cs, cf * st * ss - sf * cs,   //
+        -st, sf * ct, cf * ct;
+    return r;
+  }
+
+  /// J2 of eq. 2.9: body rates [p q r] to Euler rates [phi' theta' psi'].
+  [[nodiscard]] static Eigen::Matrix3d euler_rate_matrix(double phi, double theta) {
+    const double sf = std::sin(phi), cf = std::cos(phi);
+    const double ct = std::cos(theta), tt = std::tan(theta);
+    Eigen::Matrix3d j;
+    j << 1.0, sf * tt, cf * tt,  //
+        0.0, cf, -sf,            //
+        0.0, sf / ct, cf / ct;
+    return j;
+  }
+
+  /// Eq. 2.10, written out with one sin/cos per angle (same entries as
+  /// rotation() and euler_rate_matrix()).
+  [[nodiscard]] State derivative(const State& x, const Input& in) const {
+    const double sf = std::sin(x[3]), cf = std::cos(x[3]);
+    const double st = std::sin(x[4]), ct = std::cos(x[4]);
+    const double ss = std::sin(x[5]), cs = std::cos(x[5]);
+    const double u = in[0], v = in[1], w = in[2], p = in[3], q = in[4], r = in[5];
+    const double sfst = sf * st, cfst = cf * st;
+    const double yaw_rate = (sf * q + cf * r) / ct;  // psi' (eq. 2.9, row 3)
+    State d;
+    d[0] = ct * cs * u + (sfst * cs - cf * ss) * v + (cfst * cs + sf * ss) * w;  // eq. 2.7, row 1
+    d[1] = ct * ss * u + (sfst * ss + cf * cs) * v + (cfst * ss - sf * cs) * w;  // row 2
+    d[2] = -st * u + sf * ct * v + cf * ct * w;                                  // row 3
+    d[3] = p + yaw_rate * st;                                                    // p + (sF q + cF r) tT
+    d[4] = cf * q - sf * r;
+    d[5] = yaw_rate;
+    return d;
+  }
+
+  [[nodiscard]] Vec<3> position(const State& x) const { return x.head<3>(); }
+
+  /// Guard (GuardedModel), checked at every integration state: |theta| < 85 deg
+  /// (false for NaN). The planner drops an edge at the first state that fails,
+  /// so the J2 singularity at +-90 deg is never integrated through, even with
+  /// user state bounds that allow it. One Euler step (or RK4 stage) changes
+  /// theta by at most dt (|q| + |r|), so with dt (|q| + |r|) < 5 deg no stage
+  /// reaches 90 deg (Table 4.5: 0.1 s * 20 deg/s = 2 deg).
+  [[nodiscard]] bool valid(const State& x) const { return std::abs(x[4]) < max_abs_pitch; }
+
+  /// "Grid 0.1 m" (sec. 4.2) grids the position only: x, y, z get r; phi,
+  /// theta and psi are not gridded (0 excludes them), so one node per position
+  /// cell whatever the attitude, as in Kinematic2D. (Gridding angles too would
+  /// multiply the nodes per position cell and let near-duplicate paths through.)
+  [[nodiscard]] State grid_resolution(double position_resolution) const {
+    State g = State::Zero();
+    g.head<3>().setConstant(position_resolution);
+    return g;
+  }
+
+  /// Table 4.5: x, y in [-5, 30] m, z in [-20, 0] m, phi, theta in [-15, 15] deg,
+  /// psi in [-360, 360] deg.
+  [[nodiscard]] Bounds<6> default_state_bounds() const {
+    constexpr double deg = std::numbers::pi / 180.0;
+    constexpr double two_pi = 2.0 * std::numbers::pi;
+    State lo, hi;
+    lo << -5.0, -5.0, -20.0, -15.0 * deg, -15.0 * deg, -two_pi;
+    hi << 30.0, 30.0, 0.0, 15.0 * deg, 15.0 * deg, two_pi;
+    return {lo, hi};
+  }
+  /// Table 4.5: u in [0, 2] m/s, v, w in [-0.1, 0.1] m/s, p, q in [-5, 5] deg/s,
+  /// r in [-15, 15] deg/s.
+  [[nodiscard]] Bounds<6> default_input_bounds() const {
+    constexpr double deg = std::numbers::pi / 180.0;
+    Input lo, hi;
+    lo << 0.0, -0.1, -0.1, -5.0 * deg, -5.0 * deg, -15.0 * deg;
+    hi << 2.0, 0.1, 0.1, 5.0 * deg, 5.0 * deg, 15.0 * deg;
+    return {lo, hi};
+  }
+};
+
+static_assert(DynamicsModel<Kinematic3D> && GuardedModel<Kinematic3D> && GridAwareModel<Kinematic3D>);
+
+}  // namespace sbmpc::models

@@ -9,9 +9,16 @@
 ///    obstacles' inflated bounding boxes as broad phase, closed-form exact
 ///    distances as narrow phase; allocation-free, no virtual calls;
 ///  - the reference path (`point_free_fcl`, `segment_free_fcl`): FCL shapes
-///    held in an FCL DynamicAABBTree broad-phase manager. Slower (~100+ ns of
-///    fixed cost per query), used to validate the fast path and as a general
-///    geometry engine.
+///    (fcl::Sphered, fcl::Boxd; in 2D fcl::Cylinderd and tall boxes; polygons
+///    as a union of convex triangular prisms from an ear-clipping
+///    triangulation) held in an FCL DynamicAABBTree broad-phase manager,
+///    queried with a sphere or capsule. Slower (100-300 ns per query), used
+///    to validate the fast path (tests/test_collision.cpp) and as the place
+///    where mesh geometry would go.
+///
+/// All fast-path narrow phases are exact, including the swept segment
+/// against yawed boxes and against non-convex polygon prisms in 3D (no
+/// conservative slab approximation at the prism rims).
 ///
 /// This header does not include FCL (pimpl); the templated core can use a
 /// World through the CollisionChecker concept without seeing FCL.
@@ -21,15 +28,12 @@
 /// a bounding box, an exact (or conservative) narrow-phase routine with its
 /// own kind tag in the grid, and an FCL geometry (a BVHModel for a mesh).
 /// No World member signature changes.
-#include <sbmpc/collision/concepts.hpp>
-#include <sbmpc/core/types.hpp>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
-#include <concepts>
 #include <cstddef>
 #include <memory>
+#include <sbmpc/collision/concepts.hpp>
+#include <sbmpc/core/types.hpp>
 #include <type_traits>
 #include <variant>
 #include <vector>
@@ -69,9 +73,10 @@ void matrix_base_probe(const Eigen::MatrixBase<D>&);
 
 /// A fixed-size Eigen column-vector expression of size 2 or 3.
 template <class T>
-concept PositionExpression = requires(const T& t) { detail::matrix_base_probe(t); } &&
-                             T::ColsAtCompileTime == 1 &&
-                             (T::RowsAtCompileTime == 2 || T::RowsAtCompileTime == 3);
+concept PositionExpression = requires(const T& t) {
+  detail::matrix_base_probe(t);
+}
+&&T::ColsAtCompileTime == 1 && (T::RowsAtCompileTime == 2 || T::RowsAtCompileTime == 3);
 
 /// The obstacle set of a scenario plus the vehicle radius, answering
 /// "is the vehicle sphere free here / along this segment" queries.
@@ -111,7 +116,8 @@ class World {
   [[nodiscard]] std::size_t size() const;
   /// True if `id` names an obstacle currently in the world.
   [[nodiscard]] bool contains(std::size_t id) const;
-  /// The obstacle `id` as it was added. \throws std::out_of_range.
+  /// The obstacle `id` as it was added (the reference is valid until the
+  /// next add() or remove()). \throws std::out_of_range.
   [[nodiscard]] const Obstacle& obstacle(std::size_t id) const;
   /// Axis-aligned bounds of obstacle `id`, inflated by the vehicle radius.
   /// In a 2D world the z extent is (-inf, +inf). \throws std::out_of_range.
@@ -133,7 +139,8 @@ class World {
   /// of radius max(vehicle_radius, thin_radius): for a point vehicle the
   /// capsule is 1e-7 m thick, so FCL may report contact up to that much
   /// early. FCL's GJK tolerance (1e-6) bounds the rest of the difference.
-  /// Thread-safe; per-thread query objects are reused, never re-created.
+  /// Thread-safe; per-thread query objects are reused, never re-created,
+  /// but fcl::collide itself allocates (about 8-20 times per query).
   [[nodiscard]] bool point_free_fcl(const Eigen::Vector2d& p) const;
   [[nodiscard]] bool point_free_fcl(const Eigen::Vector3d& p) const;
   [[nodiscard]] bool segment_free_fcl(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
@@ -149,8 +156,7 @@ class World {
     return point_free(Vec<P::RowsAtCompileTime>(p));
   }
   template <PositionExpression A, PositionExpression B>
-    requires(A::RowsAtCompileTime == B::RowsAtCompileTime)
-  [[nodiscard]] bool segment_free(const A& a, const B& b) const {
+  requires(A::RowsAtCompileTime == B::RowsAtCompileTime) [[nodiscard]] bool segment_free(const A& a, const B& b) const {
     return segment_free(Vec<A::RowsAtCompileTime>(a), Vec<A::RowsAtCompileTime>(b));
   }
   template <PositionExpression P>
@@ -158,8 +164,8 @@ class World {
     return point_free_fcl(Vec<P::RowsAtCompileTime>(p));
   }
   template <PositionExpression A, PositionExpression B>
-    requires(A::RowsAtCompileTime == B::RowsAtCompileTime)
-  [[nodiscard]] bool segment_free_fcl(const A& a, const B& b) const {
+  requires(A::RowsAtCompileTime == B::RowsAtCompileTime)
+      [[nodiscard]] bool segment_free_fcl(const A& a, const B& b) const {
     return segment_free_fcl(Vec<A::RowsAtCompileTime>(a), Vec<A::RowsAtCompileTime>(b));
   }
 

@@ -159,3 +159,19 @@ if(TARGET sbmpc_cli)
                  JSON_FILE ${SBMPC_CLI_WORK}/batch-same-stems/same-stem_open_water.json
                  CHECKS "status=success|scenario=cli/same-stem/open-water")
 endif()
+sbmpc_add_test(test_kinematic3d CORE test_kinematic3d.cpp)
+
+# The installed package works for a downstream project (find_package(sbmpc CONFIG REQUIRED)).
+add_test(NAME package:consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer-test -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 -P ${CMAKE_SOURCE_DIR}/tests/consumer/run.cmake)
+set_tests_properties(package:consumer PROPERTIES TIMEOUT 600)
+
+if(TARGET sbmpc_cli)
+  sbmpc_add_test(test_cli_replay test_cli_replay.cpp)
+  target_link_libraries(test_cli_replay PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_cli_replay PRIVATE SBMPC_CLI="$<TARGET_FILE:sbmpc_cli>")
+  add_dependencies(test_cli_replay sbmpc_cli)
+endif()

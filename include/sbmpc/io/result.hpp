@@ -5,15 +5,13 @@
 /// e.g. a result), with run-time dimensions. Numbers are written with full
 /// double precision (shortest round-trip form), so replaying `controls`
 /// reproduces `trajectory` exactly.
-#include <sbmpc/core/types.hpp>
-#include <sbmpc/io/scenario.hpp>
-
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <sbmpc/core/types.hpp>
+#include <sbmpc/io/scenario.hpp>
 #include <string>
 #include <string_view>
 #include <vector>

@@ -6,14 +6,12 @@
 /// validating / writing it. Everything here is the configuration boundary:
 /// invalid input throws ScenarioError with a message that starts with the
 /// path of the offending field, e.g. `obstacles[3].radius: must be >= 0`.
-#include <sbmpc/collision/world.hpp>
-#include <sbmpc/core/types.hpp>
-
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/types.hpp>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -52,6 +50,8 @@ struct PlannerValues {
 };
 
 /// The `planner` object as written: an empty optional means "not given".
+/// Values are validated (e.g. branching >= 1, steps > 0, control_period a
+/// whole multiple of integration_step, grid entries >= 0).
 struct PlannerOptions {
   std::optional<int> branching;
   /// As written: 1 entry (same for every coordinate) or state_dim entries.
@@ -65,42 +65,56 @@ struct PlannerOptions {
   std::optional<double> time_limit;
 };
 
-/// One row of the model registry: what the scenario format needs to know
-/// about a model, independently of whether its C++ type is in this build.
+/// One row of the model registry: what the file formats need to know about a
+/// model compiled into this build. Rows are derived from the C++ model types
+/// (dimensions, position, default bounds, grid mapping) plus the dissertation's
+/// planner settings for the model; the table lives in src/io/run.cpp next to
+/// the dispatch, so adding a model is one line there.
 struct ModelInfo {
-  std::string_view name;       ///< the scenario's `model` string
+  std::string_view name;  ///< the scenario's `model` string
   int state_dim = 0;
   int input_dim = 0;
-  int position_dim = 0;        ///< 2 or 3 (length of goal.position)
-  int position_index = 0;      ///< index of x in the state; the position is state[i .. i+position_dim)
-  DynamicBounds default_state_bounds;  ///< Table 4.5
-  DynamicBounds default_input_bounds;  ///< Table 4.6
-  PlannerValues default_planner;       ///< Table 4.2 (kinematic) / Table 4.7 (NPS AUV II)
+  int position_dim = 0;                ///< 2 or 3 (length of goal.position)
+  int position_index = 0;              ///< the position is state[i .. i + position_dim)
+  DynamicBounds default_state_bounds;  ///< the model's default_state_bounds() (Tables 4.5 / 4.6)
+  DynamicBounds default_input_bounds;  ///< the model's default_input_bounds() (Tables 4.5 / 4.6)
+  /// Table 4.2 (kinematic) / Table 4.7 (NPS AUV II); grid_resolution already mapped.
+  PlannerValues default_planner;
+  /// Per-coordinate grid for one number (sbmpc::default_grid_resolution: e.g.
+  /// kinematic2d grids x, y but not psi).
+  Eigen::VectorXd (*grid_resolution_for)(double resolution) = nullptr;
 };
 
-/// Every model of the scenario format, in the format document's order.
+/// The models of this build, in the format document's order.
 [[nodiscard]] std::span<const ModelInfo> model_registry();
 
-/// The registry row for `name`, or nullptr for an unknown model.
+/// The registry row for `name`, or nullptr when the model is not in this build.
 [[nodiscard]] const ModelInfo* find_model(std::string_view name);
+
+/// The model names of the scenario format (shared/scenario-format.md), whether
+/// or not compiled into this build.
+[[nodiscard]] std::span<const std::string_view> format_models();
 
 /// A parsed and validated scenario. Vectors have the model's dimensions.
 struct Scenario {
-  std::string name;                 ///< `name`; load_scenario() defaults it to the file stem
-  std::string model;                ///< registry name, see find_model()
-  Eigen::VectorXd start;            ///< start.state (state_dim)
-  Eigen::VectorXd goal_position;    ///< goal.position (position_dim)
-  double goal_radius = 0.0;         ///< goal.radius
-  DynamicBounds state_bounds;       ///< resolved: given, else the model's default
-  DynamicBounds input_bounds;       ///< resolved: given, else the model's default
+  std::string name;               ///< `name`; load_scenario() defaults it to the file stem
+  std::string model;              ///< registry name, see find_model()
+  Eigen::VectorXd start;          ///< start.state (state_dim)
+  Eigen::VectorXd goal_position;  ///< goal.position (position_dim)
+  double goal_radius = 0.0;       ///< goal.radius
+  DynamicBounds state_bounds;     ///< resolved: given, else the model's default
+  DynamicBounds input_bounds;     ///< resolved: given, else the model's default
   bool state_bounds_given = false;
   bool input_bounds_given = false;
-  double vehicle_radius = 0.0;      ///< vehicle.radius (default 0: a point)
+  double vehicle_radius = 0.0;  ///< vehicle.radius (default 0: a point)
   /// In world coordinates. For 2-D models the z parts are unused: spheres and
   /// boxes get z = 0 (box size z = 0), polygons z_range = (-inf, inf).
   std::vector<collision::Obstacle> obstacles;
-  PlannerOptions planner;           ///< as written
-  PlannerValues settings;           ///< resolved: model defaults overridden by `planner`
+  PlannerOptions planner;  ///< as written
+  /// Resolved: model defaults overridden by `planner`; a single grid
+  /// resolution (a number or a 1-element array) goes through the model's
+  /// grid mapping (ModelInfo::grid_resolution_for).
+  PlannerValues settings;
 
   /// The registry row of `model` (never null for a parsed scenario).
   [[nodiscard]] const ModelInfo& model_info() const;

@@ -15,6 +15,14 @@
 ///    z_dot = -u theta is its small-angle form with v = w = phi = 0.
 /// w, p and phi are not evolved (derivative 0: they stay as given); the bow
 /// planes delta_bp, delta_bs do not enter (the model has no bow-plane input).
+///
+/// Planning: grid_resolution(r) grids x, y, z only, as NpsAuv2Full's. Input
+/// sampling (NpsInputSampling): default delta_r, delta_s and n sampled, the bow
+/// planes pinned at 0. They do not enter eqs. 2.27-2.29, so sampling them would
+/// change no trajectory, only record bow-plane angles that were never applied
+/// (and that would act if the controls were replayed on the full model, as in
+/// Fig. 4.15b). Pinning them leaves the sampled delta_r, delta_s, n values as
+/// they are (each Halton coordinate has its own base).
 #include <sbmpc/models/concepts.hpp>
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
@@ -98,6 +106,20 @@ class NpsAuv2Decoupled {
 
   [[nodiscard]] const Params& params() const { return p_; }
 
+  /// Which inputs SBMPO samples (default: NpsInputSampling::without_bow_planes()).
+  [[nodiscard]] const NpsInputSampling& input_sampling() const { return sampling_; }
+  /// Change the sampling choice (not while a planner is using the model).
+  void set_input_sampling(const NpsInputSampling& s) { sampling_ = s; }
+  /// The input bounds to give the planner: `bounds` with the unsampled inputs pinned.
+  [[nodiscard]] Bounds<5> sampling_bounds(const Bounds<5>& bounds) const { return sampling_.apply(bounds); }
+
+  /// Grid x, y, z at `position_resolution` metres; nothing else (see NpsAuv2Full).
+  [[nodiscard]] State grid_resolution(double position_resolution) const {
+    State g = State::Zero();
+    g.segment<3>(6).setConstant(position_resolution);
+    return g;
+  }
+
   [[nodiscard]] State derivative(const State& x, const Input& in) const {
     const double u = x[0], v = x[1], q = x[4], r = x[5], theta = x[10];
     const double dr = in[0], ds = in[1], n = in[4];
@@ -126,10 +148,12 @@ class NpsAuv2Decoupled {
 
  private:
   Params p_;
+  NpsInputSampling sampling_ = NpsInputSampling::without_bow_planes();
   double i11_ = 0, i12_ = 0, i21_ = 0, i22_ = 0;  // inverse of [m1 m2; m3 m4]
   double alpha_beta_ = 0;
 };
 
 static_assert(DynamicsModel<NpsAuv2Decoupled>);
+static_assert(GridAwareModel<NpsAuv2Decoupled>);
 
 }  // namespace sbmpc::models

@@ -41,15 +41,59 @@
 /// station with Ucf = 0 contributes its limit 0. (MSS instead skips the whole
 /// cross-flow term when v = w = 0; the two differ only in that degenerate case
 /// with q or r != 0.) The model is meant for u > 0 (Table 4.6: u in [0, 2]).
+///
+/// Planning with SBMPO (section 4.3):
+///  - grid_resolution(r) grids the position only ("grid resolution 0.5" of
+///    Table 4.7 read as 0.5 m cells in x, y, z, as the implicit grid of sec.
+///    3.3.1.2 discretizes the output space); velocities and angles are not gridded.
+///  - input_sampling() says which of the five inputs SBMPO samples. An input
+///    that is not sampled is *pinned*: sampling_bounds() collapses its bounds
+///    to min == max == the pin value, so every Halton sample carries that value
+///    and the controls stay 5-D [delta_r delta_s delta_bp delta_bs n] and say
+///    what was applied. Default here: all five sampled (Table 4.6 gives every
+///    input of the model a range and the text names no subset). The bow planes
+///    enter eqs. 2.21-2.26 only through delta_bp + delta_bs (K_delta_b/2 = 0),
+///    so sampling both spreads their sum over [-44, 44] deg.
 #include <sbmpc/models/concepts.hpp>
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
 
 #include <Eigen/LU>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
 namespace sbmpc::models {
+
+/// Which of the NPS AUV II inputs [delta_r delta_s delta_bp delta_bs n] SBMPO
+/// samples; the others are pinned at `pin` (see NpsAuv2Full's file comment).
+/// A pinned input is expressed as a degenerate input bound (min == max), which
+/// the Halton sampler maps to that value in every sample, so no core support
+/// is needed and the same choice can be written into a scenario file's
+/// `input_bounds`. Because each Halton coordinate depends only on its own prime
+/// base, pinning some inputs leaves the sampled values of the others unchanged.
+struct NpsInputSampling {
+  std::array<bool, 5> sampled{true, true, true, true, true};
+  Vec<5> pin = Vec<5>::Zero();  ///< value of each input that is not sampled (rad, rpm)
+
+  /// Every input sampled within its bounds (Table 4.6): the full model's default.
+  [[nodiscard]] static NpsInputSampling all() { return {}; }
+  /// delta_r, delta_s, n sampled; the bow planes pinned at 0 (the decoupled model's default).
+  [[nodiscard]] static NpsInputSampling without_bow_planes() {
+    NpsInputSampling s;
+    s.sampled[2] = s.sampled[3] = false;
+    return s;
+  }
+
+  /// `bounds` with every pinned input collapsed to its pin value (min == max).
+  /// A pin outside `bounds` is used as given (the caller's choice).
+  [[nodiscard]] Bounds<5> apply(const Bounds<5>& bounds) const {
+    Bounds<5> b = bounds;
+    for (int i = 0; i < 5; ++i)
+      if (!sampled[static_cast<std::size_t>(i)]) b.min[i] = b.max[i] = pin[i];
+    return b;
+  }
+};
 
 class NpsAuv2Full {
  public:
@@ -102,6 +146,21 @@ class NpsAuv2Full {
   }
 
   [[nodiscard]] const Matrix6& inverse_mass() const { return m_inv_; }
+
+  /// Which inputs SBMPO samples (default: all five, Table 4.6).
+  [[nodiscard]] const NpsInputSampling& input_sampling() const { return sampling_; }
+  /// Change the sampling choice (not while a planner is using the model).
+  void set_input_sampling(const NpsInputSampling& s) { sampling_ = s; }
+  /// The input bounds to give the planner: `bounds` with the unsampled inputs pinned.
+  [[nodiscard]] Bounds<5> sampling_bounds(const Bounds<5>& bounds) const { return sampling_.apply(bounds); }
+
+  /// "Grid resolution r" (Table 4.7: 0.5) as cells of r metres in x, y, z;
+  /// velocities and angles are not gridded (0), so one node per position cell.
+  [[nodiscard]] State grid_resolution(double position_resolution) const {
+    State g = State::Zero();
+    g.segment<3>(6).setConstant(position_resolution);
+    return g;
+  }
 
   /// tau(x, u): the right-hand sides of eqs. 2.21-2.26 with the Coriolis /
   /// centripetal terms of their left-hand sides moved over, i.e. M nu_dot = tau.
@@ -272,9 +331,11 @@ class NpsAuv2Full {
   }
 
   Matrix6 m_inv_;
+  NpsInputSampling sampling_ = NpsInputSampling::all();
 };
 
 static_assert(DynamicsModel<NpsAuv2Full>);
 static_assert(GuardedModel<NpsAuv2Full>);
+static_assert(GridAwareModel<NpsAuv2Full>);
 
 }  // namespace sbmpc::models

@@ -1,0 +1,31 @@
+# Plans SCENARIO with the sbmpc command line, then replays the result's own
+# controls with `sbmpc simulate` and checks: both exit 0, the replay has no
+# violation, reaches the goal and reproduces the planned trajectory exactly.
+#   cmake -DSBMPC=<exe> -DSCENARIO=file -DWORK_DIR=dir -P plan_and_replay.cmake
+cmake_minimum_required(VERSION 3.22)
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+set(plan "${WORK_DIR}/plan.json")
+set(replay "${WORK_DIR}/replay.json")
+execute_process(COMMAND "${SBMPC}" plan "${SCENARIO}" -o "${plan}" RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc STREQUAL "0")
+  message(FATAL_ERROR "sbmpc plan exited '${rc}' (expected 0):\n${err}")
+endif()
+execute_process(COMMAND "${SBMPC}" simulate "${SCENARIO}" --controls "${plan}" -o "${replay}"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc STREQUAL "0")
+  message(FATAL_ERROR "sbmpc simulate exited '${rc}' (expected 0):\n${err}")
+endif()
+file(READ "${plan}" p)
+file(READ "${replay}" s)
+string(JSON status GET "${s}" status)
+string(JSON violation TYPE "${s}" violation)
+string(JSON goal GET "${s}" goal_reached)
+if(NOT status STREQUAL "simulated" OR NOT violation STREQUAL "NULL" OR NOT goal)
+  message(FATAL_ERROR "replay: status '${status}', violation ${violation}, goal_reached ${goal}")
+endif()
+string(JSON planned GET "${p}" trajectory)
+string(JSON replayed GET "${s}" trajectory)
+if(NOT planned STREQUAL replayed)
+  message(FATAL_ERROR "the replayed trajectory differs from the planned one")
+endif()

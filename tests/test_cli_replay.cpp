@@ -1,0 +1,92 @@
+// Plans a handful of the public Table 4.3 / 4.4 scenario files through `sbmpc plan`
+// and re-verifies each result independently of the planner: the controls are
+// re-integrated with the stated integrator and compared with the trajectory, the
+// trajectory is checked against the bounds, FCL's exact segment queries and the goal,
+// and `sbmpc simulate` on the result must report no violation and the goal reached.
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/integrate.hpp>
+#include <sbmpc/io/scenario.hpp>
+#include <sbmpc/models/kinematic2d.hpp>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+using sbmpc::Vec;
+
+namespace {
+
+int run(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+void verify_2d(const fs::path& scenario_file, const fs::path& work) {
+  INFO(scenario_file.string());
+  const fs::path result_file = work / (scenario_file.stem().string() + ".result.json");
+  const fs::path sim_file = work / (scenario_file.stem().string() + ".sim.json");
+  REQUIRE(run(std::string(SBMPC_CLI) + " plan '" + scenario_file.string() + "' -o '" + result_file.string() + "'") == 0);
+  const auto result = read_json(result_file);
+  const auto sc = sbmpc::io::load_scenario(scenario_file);
+  REQUIRE(result["status"] == "success");
+  REQUIRE(result["model"] == "kinematic2d");
+  const auto world = sc.make_world();
+  const sbmpc::models::Kinematic2D m;
+  const auto integrator = *sbmpc::io::parse_integrator(result["integrator"].get<std::string>());
+  const double dt = result["integration_step"];
+  std::vector<sbmpc::ControlSegment<2>> controls;
+  for (const auto& c : result["controls"])
+    controls.push_back({c["t"], c["duration"], Vec<2>(c["input"][0].get<double>(), c["input"][1].get<double>())});
+  const Vec<3> start = sbmpc::io::to_vec<3>(sc.start);
+  const auto replay = sbmpc::simulate(m, integrator, dt, start, controls);
+  const auto& traj = result["trajectory"];
+  REQUIRE(replay.size() == traj.size());
+  const auto sb = sbmpc::io::to_bounds<3>(sc.state_bounds);
+  const auto ib = sbmpc::io::to_bounds<2>(sc.input_bounds);
+  for (const auto& c : controls) REQUIRE(ib.contains(c.input));
+  double length = 0.0;
+  for (std::size_t i = 0; i < replay.size(); ++i) {
+    const Vec<3> x(traj[i]["state"][0].get<double>(), traj[i]["state"][1].get<double>(),
+                   traj[i]["state"][2].get<double>());
+    REQUIRE(x == replay[i].state);  // exact: JSON keeps full double precision
+    REQUIRE(sb.contains(x));
+    if (i > 0) {
+      const Vec<2> a = replay[i - 1].state.head<2>(), b = replay[i].state.head<2>();
+      REQUIRE(world.segment_free_fcl(a, b));
+      length += (b - a).norm();
+    }
+  }
+  const Vec<2> goal = sbmpc::io::to_vec<2>(sc.goal_position);
+  REQUIRE((replay.back().state.head<2>() - goal).norm() <= sc.goal_radius);
+  CHECK(result["path_length"].get<double>() == Approx(length).epsilon(1e-9));
+
+  REQUIRE(run(std::string(SBMPC_CLI) + " simulate '" + scenario_file.string() + "' --controls '" +
+              result_file.string() + "' -o '" + sim_file.string() + "'") == 0);
+  const auto sim = read_json(sim_file);
+  CHECK(sim["status"] == "simulated");
+  CHECK(sim["violation"].is_null());
+  CHECK(sim["goal_reached"] == true);
+  REQUIRE(sim["trajectory"].size() == traj.size());
+  CHECK(sim["trajectory"].back()["state"] == traj.back()["state"]);
+}
+
+}  // namespace
+
+TEST_CASE("sbmpc plan on public Table 4.3 and 4.4 scenarios re-verifies", "[cli][replay]") {
+  const fs::path work = fs::temp_directory_path() / "sbmpc-cli-replay";
+  fs::create_directories(work);
+  for (const char* family : {"table-4.3", "table-4.4"})
+    for (const char* id : {"000", "017", "042", "063", "099"})
+      verify_2d(fs::path(SBMPC_DATA_DIR) / "scenarios" / family / (std::string(id) + ".json"), work);
+}

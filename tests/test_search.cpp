@@ -64,8 +64,9 @@ struct Circles {
 
 /// Dijkstra over the explicit lattice graph with the same edge semantics as
 /// Algorithm 3 (bounds and swept-segment checks per step, early stop in the goal).
+template <class Cost = sbmpc::DistanceCost>
 double dijkstra(const LatticeModel& m, const Circles& world, const std::vector<Vec<2>>& samples, const Vec<2>& start,
-                const sbmpc::Goal<2>& goal, int steps, const sbmpc::Bounds<2>& bounds) {
+                const sbmpc::Goal<2>& goal, int steps, const sbmpc::Bounds<2>& bounds, const Cost& cost = {}) {
   using P = std::pair<long, long>;
   std::map<P, double> dist;
   using Q = std::pair<double, P>;
@@ -89,7 +90,7 @@ double dijkstra(const LatticeModel& m, const Circles& world, const std::vector<V
           ok = false;
           break;
         }
-        c += (xn - x).norm();
+        c += cost.step_cost(m, x, xn, u, 1.0);
         x = xn;
         if (goal.contains(xn)) {
           in_goal = true;
@@ -207,6 +208,45 @@ TEST_CASE("SBMPO cost equals Dijkstra's on the same explicit graph", "[search][o
   }
 }
 
+TEST_CASE("time and control-effort costs are optimal against Dijkstra", "[search][oracle][cost]") {
+  const LatticeModel m;
+  for (unsigned seed = 1; seed <= 15; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 10, 3.0, 27.0, 0.5, 2.5);
+    const auto s = lattice_settings(12, 2);
+    sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
+    pr.start = Vec<2>(3, 0);
+    pr.goal = {Vec<2>(24, 29), 1.0};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    {  // minimum time; the vehicle moves at most 1.5 sqrt(2) per unit time
+      const sbmpc::TimeHeuristic h{1.5 * std::sqrt(2.0)};
+      sbmpc::Sbmpo<LatticeModel, Circles, sbmpc::TimeCost, sbmpc::TimeHeuristic> planner(m, world, s, {}, h);
+      const auto plan = planner.plan(pr);
+      const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, 2, pr.state_bounds,
+                                     sbmpc::TimeCost{});
+      REQUIRE(std::isfinite(oracle));
+      REQUIRE(plan.status == sbmpc::PlanStatus::success);
+      CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+      double duration = 0.0;
+      for (const auto& c : plan.controls) duration += c.duration;
+      CHECK(duration == Approx(plan.cost));  // time cost = plan duration
+    }
+    {  // control effort with input weights
+      const sbmpc::ControlEffortCost<2> cost{Vec<2>(1.0, 3.0)};
+      sbmpc::Sbmpo<LatticeModel, Circles, sbmpc::ControlEffortCost<2>, sbmpc::ZeroHeuristic> planner(m, world, s, cost);
+      const auto plan = planner.plan(pr);
+      const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, 2, pr.state_bounds, cost);
+      REQUIRE(plan.status == sbmpc::PlanStatus::success);
+      CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+      double effort = 0.0;
+      for (const auto& c : plan.controls) effort += (c.input[0] * c.input[0] + 3.0 * c.input[1] * c.input[1]) * c.duration;
+      CHECK(effort == Approx(plan.cost).epsilon(1e-12));
+    }
+  }
+}
+
 TEST_CASE("2-D kinematic plans replay exactly, stay in bounds and avoid obstacles", "[search][replay]") {
   const sbmpc::models::Kinematic2D m;
   const auto integrator = GENERATE(sbmpc::Integrator::euler, sbmpc::Integrator::rk4);
@@ -288,6 +328,13 @@ TEST_CASE("limits and exhaustion give limit_reached and no_path", "[search][stat
     CHECK(plan.status == sbmpc::PlanStatus::no_path);
     CHECK(plan.controls.empty());
     CHECK(plan.expansions > 100);
+  }
+  {
+    s.time_limit = 1e-12;  // checked before the first expansion
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, walled, s);
+    const auto plan = planner.plan(pr);
+    CHECK(plan.status == sbmpc::PlanStatus::limit_reached);
+    s.time_limit = 10.0;
   }
   {
     s.max_expansions = 5;

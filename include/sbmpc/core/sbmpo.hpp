@@ -74,6 +74,15 @@ void validate(const Settings<S>& s) {
     if (std::isnan(s.grid_resolution[i])) fail("grid_resolution: NaN");
 }
 
+/// One planning query for model M: start state, goal region, state and input bounds.
+template <DynamicsModel M>
+struct Problem {
+  StateOf<M> start = StateOf<M>::Zero();
+  Goal<M::position_dim> goal{};
+  Bounds<M::state_dim> state_bounds{};
+  Bounds<M::input_dim> input_bounds{};
+};
+
 /// The SBMPO planner.
 /// \tparam M model (DynamicsModel), \tparam Checker CollisionChecker for M's positions,
 /// \tparam Cost CostModel, \tparam H Heuristic admissible for Cost.
@@ -90,13 +99,7 @@ class Sbmpo {
   using PlanType = Plan<S, I>;
   using Region = Eigen::AlignedBox<double, P>;
 
-  /// One planning query.
-  struct Problem {
-    State start = State::Zero();
-    Goal<P> goal{};
-    Bounds<S> state_bounds{};
-    Bounds<I> input_bounds{};
-  };
+  using Problem = sbmpc::Problem<M>;
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
   Sbmpo(const M& model, const Checker& checker, const Settings<S>& settings, Cost cost = {}, H heuristic = {})

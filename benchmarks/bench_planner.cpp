@@ -21,23 +21,24 @@ namespace {
 using sbmpc::Vec;
 using Model = sbmpc::models::Kinematic2D;
 
-/// Counts model derivative calls and collision queries (cheap: two increments).
-struct CountingModel : Model {
-  mutable std::size_t calls = 0;
+/// Records the arguments of every model derivative call and collision query a plan makes,
+/// so that exactly that work can be timed on its own afterwards.
+struct RecordingModel : Model {
+  mutable std::vector<std::pair<State, Input>>* calls = nullptr;
   [[nodiscard]] State derivative(const State& x, const Input& u) const {
-    ++calls;
+    calls->emplace_back(x, u);
     return Model::derivative(x, u);
   }
 };
-struct CountingWorld {
+struct RecordingWorld {
   const sbmpc::collision::World* world;
-  mutable std::size_t queries = 0;
+  std::vector<std::pair<Vec<2>, Vec<2>>>* queries;
   [[nodiscard]] bool point_free(const Vec<2>& p) const {
-    ++queries;
+    queries->emplace_back(p, p);
     return world->point_free(p);
   }
   [[nodiscard]] bool segment_free(const Vec<2>& a, const Vec<2>& b) const {
-    ++queries;
+    queries->emplace_back(a, b);
     return world->segment_free(a, b);
   }
 };
@@ -106,46 +107,51 @@ void BM_PlanTable43(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanTable43)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-/// Share of plan time outside model integration and collision queries: plan with
-/// counting adapters, then price the counted calls at their measured unit cost.
+/// Share of plan time outside model integration and collision queries: each scenario is
+/// planned warm (median of 5), then planned once more recording every model call and
+/// collision query; those exact calls are replayed and timed alone. The planner's own
+/// overhead is plan time minus that floor.
 void BM_PlannerOverheadTable43(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
   const auto& cases = table_4_3();
   double plan_time = 0.0, model_time = 0.0, query_time = 0.0;
+  std::vector<std::pair<Vec<3>, Vec<2>>> calls;
+  std::vector<std::pair<Vec<2>, Vec<2>>> queries;
   for (auto _ : state) {
     for (const auto& c : cases) {
-      CountingModel model;
-      CountingWorld world{c.world.get()};
-      sbmpc::Sbmpo<CountingModel, CountingWorld> planner(model, world, c.settings);
-      const auto plan = planner.plan({c.problem.start, c.problem.goal, c.problem.state_bounds, c.problem.input_bounds});
-      plan_time += plan.planning_time_s;
-      // unit costs on this scenario: an Euler step and a 0.2 m segment query near the path
       const Model plain;
-      constexpr int reps = 20000;
-      Vec<3> x = c.problem.start;
-      auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < reps; ++k) {
-        x = sbmpc::integrate_step(plain, sbmpc::Integrator::euler, x, Vec<2>(1.0, 0.1), 1e-9);
-        benchmark::DoNotOptimize(x);
+      sbmpc::Sbmpo<Model, sbmpc::collision::World> planner(plain, *c.world, c.settings);
+      std::vector<double> t;
+      for (int k = 0; k < 5; ++k) t.push_back(planner.plan(c.problem).planning_time_s);
+      plan_time += percentile(t, 0.5);
+      calls.clear();
+      queries.clear();
+      RecordingModel model;
+      model.calls = &calls;
+      const RecordingWorld world{c.world.get(), &queries};
+      sbmpc::Sbmpo<RecordingModel, RecordingWorld> recorder(model, world, c.settings);
+      const sbmpc::Problem<RecordingModel> pr{c.problem.start, c.problem.goal, c.problem.state_bounds,
+                                              c.problem.input_bounds};
+      benchmark::DoNotOptimize(recorder.plan(pr).cost);
+      const double dt = c.settings.integration_step;
+      auto t0 = Clock::now();
+      for (const auto& [x, u] : calls) {
+        Vec<3> y = sbmpc::integrate_step(plain, sbmpc::Integrator::euler, x, u, dt);
+        benchmark::DoNotOptimize(y);
       }
-      const double step_cost = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+      model_time += std::chrono::duration<double>(Clock::now() - t0).count();
       std::size_t free_count = 0;
-      t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < reps; ++k) {
-        const auto& p = plan.trajectory.empty() ? c.problem.start : plan.trajectory[k % plan.trajectory.size()].state;
-        const Vec<2> a = p.head<2>();
-        free_count += c.world->segment_free(a, Vec<2>(a + Vec<2>(0.2, 0.0)));
-      }
+      t0 = Clock::now();
+      for (const auto& [a, b] : queries) free_count += c.world->segment_free(a, b);
       benchmark::DoNotOptimize(free_count);
-      const double query_cost = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
-      model_time += static_cast<double>(model.calls) * step_cost;
-      query_time += static_cast<double>(world.queries) * query_cost;
+      query_time += std::chrono::duration<double>(Clock::now() - t0).count();
     }
   }
   state.counters["model_pct"] = 100.0 * model_time / plan_time;
   state.counters["collision_pct"] = 100.0 * query_time / plan_time;
   state.counters["overhead_pct"] = 100.0 * (plan_time - model_time - query_time) / plan_time;
 }
-BENCHMARK(BM_PlannerOverheadTable43)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlannerOverheadTable43)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// Expansion throughput on one mid-difficulty scenario with a warm workspace.
 void BM_ExpansionsWarm(benchmark::State& state) {

@@ -6,4 +6,5 @@
 #include <sbmpc/core/sbmpo.hpp>
 #include <sbmpc/core/state_grid.hpp>
 #include <sbmpc/core/types.hpp>
+#include <sbmpc/core/verify.hpp>
 #include <sbmpc/sampling/halton.hpp>

@@ -13,10 +13,6 @@
 // dive. The output says where the validated model disagrees; nothing is bent.
 //
 // Usage: 02_openloop_fig_2_3_2_4 [--duration S] [--out DIR] [--no-plot]
-#include <sbmpc/core/integrate.hpp>
-#include <sbmpc/models/nps_auv2_decoupled.hpp>
-#include <sbmpc/models/nps_auv2_full.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +20,9 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sbmpc/core/integrate.hpp>
+#include <sbmpc/models/nps_auv2_decoupled.hpp>
+#include <sbmpc/models/nps_auv2_full.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,11 +41,11 @@ struct Case {
 };
 
 struct Summary {
-  double dz = 0, dx = 0, dy = 0;       ///< position change over the run [m]
-  double u_end = 0, u_min = 0;         ///< surge [m/s]
-  double theta_end = 0;                ///< pitch at the end [deg]
-  double dpsi = 0;                     ///< heading change [deg]
-  double climb_rate_end = 0;           ///< -z_dot at the end [m/s] (NED: positive = up)
+  double dz = 0, dx = 0, dy = 0;  ///< position change over the run [m]
+  double u_end = 0, u_min = 0;    ///< surge [m/s]
+  double theta_end = 0;           ///< pitch at the end [deg]
+  double dpsi = 0;                ///< heading change [deg]
+  double climb_rate_end = 0;      ///< -z_dot at the end [m/s] (NED: positive = up)
 };
 
 template <class M>
@@ -120,9 +119,12 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--duration") duration = std::stod(value("--duration"));
-      else if (a == "--out") out_dir = value("--out");
-      else if (a == "--no-plot") plot = false;
+      if (a == "--duration")
+        duration = std::stod(value("--duration"));
+      else if (a == "--out")
+        out_dir = value("--out");
+      else if (a == "--no-plot")
+        plot = false;
       else {
         std::fprintf(stderr, "unknown argument '%s'\nusage: %s [--duration S] [--out DIR] [--no-plot]\n", a.c_str(),
                      argv[0]);
@@ -177,7 +179,8 @@ int main(int argc, char** argv) {
       for (const auto& row : ref) {
         const auto k = static_cast<std::size_t>(std::lround(row[0] / dt));
         if (k >= pf.size()) continue;
-        for (int j = 0; j < 3; ++j) max_pos = std::max(max_pos, std::abs(pf[k][6 + j] - row[7 + static_cast<std::size_t>(j)]));
+        for (int j = 0; j < 3; ++j)
+          max_pos = std::max(max_pos, std::abs(pf[k][6 + j] - row[7 + static_cast<std::size_t>(j)]));
       }
       std::printf("  full model vs MSS reference (%s): max position difference %.2g m over %zu rows\n", c.reference,
                   max_pos, ref.size());
@@ -187,39 +190,46 @@ int main(int argc, char** argv) {
     if (c.figure[2] == '3') {
       std::printf("  dissertation, Fig. 2.3a (decoupled): \"predicts a path that descends straight down\"\n");
       std::printf("  here: the decoupled model %s by %.2f m\n", up_or_down(d.dz), std::abs(d.dz));
-      std::printf("  dissertation, Fig. 2.3b (full): \"slightly rises instead of descending even though the stern\n"
-                  "    plane is commanded to give the vehicle a downward motion\" (fins lack authority at low speed)\n");
+      std::printf(
+          "  dissertation, Fig. 2.3b (full): \"slightly rises instead of descending even though the stern\n"
+          "    plane is commanded to give the vehicle a downward motion\" (fins lack authority at low speed)\n");
       std::printf("  here: the full model %s by %.2f m, %.0f %% of the decoupled model's vertical motion\n",
                   up_or_down(f.dz), std::abs(f.dz), 100.0 * std::abs(f.dz) / std::max(1e-12, std::abs(d.dz)));
       const bool same_direction = (d.dz < 0) == (f.dz < 0);
-      std::printf("  verdict: loss of fin authority at low speed REPRODUCED in magnitude (full %.2f m vs decoupled %.2f m);\n",
-                  std::abs(f.dz), std::abs(d.dz));
+      std::printf(
+          "  verdict: loss of fin authority at low speed REPRODUCED in magnitude (full %.2f m vs decoupled %.2f m);\n",
+          std::abs(f.dz), std::abs(d.dz));
       if (same_direction)
-        std::printf("           the opposite directions of Figs. 2.3a/b are NOT reproduced: with MSS signs delta_s = -15 deg\n"
-                    "           pitches nose up (full: theta = %+.1f deg at the end) and both models rise. The text's\n"
-                    "           \"downward\" command implies the opposite delta_s (or z) sign; the validated model is kept.\n",
-                    f.theta_end);
+        std::printf(
+            "           the opposite directions of Figs. 2.3a/b are NOT reproduced: with MSS signs delta_s = -15 deg\n"
+            "           pitches nose up (full: theta = %+.1f deg at the end) and both models rise. The text's\n"
+            "           \"downward\" command implies the opposite delta_s (or z) sign; the validated model is kept.\n",
+            f.theta_end);
       else
         std::printf("           the models move in opposite vertical directions, as the dissertation says.\n");
     } else {
-      std::printf("  dissertation, Fig. 2.4: \"the heading changes while the vehicle attempts to descend\"; the full\n"
-                  "    model \"captures how the coupled complex movement can produce drag, which slows the vehicle's\n"
-                  "    descent as opposed to the decoupled model\"\n");
-      std::printf("  here: heading changes %.0f deg (decoupled) and %.0f deg (full); u falls %.3f -> %.3f m/s in the full\n"
-                  "    model (coupled-manoeuvre drag) and stays %.3f m/s in the decoupled one (eq. 2.27 has no coupling)\n",
-                  d.dpsi, f.dpsi, u0, f.u_end, d.u_end);
+      std::printf(
+          "  dissertation, Fig. 2.4: \"the heading changes while the vehicle attempts to descend\"; the full\n"
+          "    model \"captures how the coupled complex movement can produce drag, which slows the vehicle's\n"
+          "    descent as opposed to the decoupled model\"\n");
+      std::printf(
+          "  here: heading changes %.0f deg (decoupled) and %.0f deg (full); u falls %.3f -> %.3f m/s in the full\n"
+          "    model (coupled-manoeuvre drag) and stays %.3f m/s in the decoupled one (eq. 2.27 has no coupling)\n",
+          d.dpsi, f.dpsi, u0, f.u_end, d.u_end);
       std::printf("  here: vertical motion %.2f m (decoupled) vs %.2f m (full), both %s\n", d.dz, f.dz,
                   d.dz < 0 && f.dz < 0 ? "rising (delta_s = -15 deg is nose-up)" : "see sign");
-      std::printf("  verdict: coupled drag slowing the vehicle REPRODUCED (u %.2f vs %.2f m/s at the end);\n", f.u_end, d.u_end);
+      std::printf("  verdict: coupled drag slowing the vehicle REPRODUCED (u %.2f vs %.2f m/s at the end);\n", f.u_end,
+                  d.u_end);
       const bool slower_rate = std::abs(f.climb_rate_end) < std::abs(d.climb_rate_end);
       const bool slower_total = std::abs(f.dz) < std::abs(d.dz);
       std::printf("           vertical rate at the end %s (full %.3f vs decoupled %.3f m/s);\n",
                   slower_rate ? "slower in the full model, REPRODUCED" : "NOT slower in the full model",
                   std::abs(f.climb_rate_end), std::abs(d.climb_rate_end));
-      std::printf("           total vertical change %s (full %.2f vs decoupled %.2f m;\n"
-                  "           the full model pitches further: theta %.1f vs %.1f deg at the end);\n",
-                  slower_total ? "smaller in the full model, REPRODUCED" : "NOT smaller in the full model",
-                  std::abs(f.dz), std::abs(d.dz), f.theta_end, d.theta_end);
+      std::printf(
+          "           total vertical change %s (full %.2f vs decoupled %.2f m;\n"
+          "           the full model pitches further: theta %.1f vs %.1f deg at the end);\n",
+          slower_total ? "smaller in the full model, REPRODUCED" : "NOT smaller in the full model", std::abs(f.dz),
+          std::abs(d.dz), f.theta_end, d.theta_end);
       std::printf("           and the vertical motion is a %s, not a descent (the delta_s sign, as in Fig. 2.3)\n",
                   f.dz < 0 ? "climb" : "dive");
     }
@@ -235,7 +245,8 @@ int main(int argc, char** argv) {
       f << "{\"title\": \"Section 2.5 open loop, " << duration
         << " s (NED numbers; z axis drawn increasing upward as in the dissertation's figures)\", \"columns\": 2, "
            "\"panels\": [";
-      const char* titles[] = {"Fig. 2.3: n = 500 rpm, delta_s = -15 deg", "Fig. 2.4: n = 1000 rpm, delta_s = delta_r = -15 deg"};
+      const char* titles[] = {"Fig. 2.3: n = 500 rpm, delta_s = -15 deg",
+                              "Fig. 2.4: n = 1000 rpm, delta_s = delta_r = -15 deg"};
       const char* views[] = {"3d", "xz"};
       bool first = true;
       for (const char* view : views) {
@@ -254,8 +265,10 @@ int main(int argc, char** argv) {
     const auto png = out_dir / "openloop_fig_2_3_2_4.png";
     const std::string cmd = "/usr/bin/python3 \"" SBMPC_SOURCE_DIR "/examples/plot_paths_3d.py\" \"" + data.string() +
                             "\" \"" + png.string() + "\"";
-    if (std::system(cmd.c_str()) == 0) std::printf("\nplot: %s\n", png.string().c_str());
-    else std::fprintf(stderr, "plot failed (needs /usr/bin/python3 with matplotlib); data in %s\n", data.c_str());
+    if (std::system(cmd.c_str()) == 0)
+      std::printf("\nplot: %s\n", png.string().c_str());
+    else
+      std::fprintf(stderr, "plot failed (needs /usr/bin/python3 with matplotlib); data in %s\n", data.c_str());
   }
   if (!reference_ok) {
     std::fprintf(stderr, "full model differs from the MSS reference runs by more than 5 mm\n");

@@ -19,18 +19,17 @@
 // none) and the full model samples all five inputs within Table 4.6.
 //
 // Usage: 05_sec_4_3_1_obstacles [--count N] [--first K] [--out DIR] [--no-plot]
-#include <sbmpc/collision/world.hpp>
-#include <sbmpc/core/core.hpp>
-#include <sbmpc/io/scenario.hpp>
-#include <sbmpc/models/nps_auv2_decoupled.hpp>
-#include <sbmpc/models/nps_auv2_full.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/core.hpp>
+#include <sbmpc/io/scenario.hpp>
+#include <sbmpc/models/nps_auv2_decoupled.hpp>
+#include <sbmpc/models/nps_auv2_full.hpp>
 #include <string>
 #include <variant>
 #include <vector>
@@ -85,8 +84,8 @@ std::string verify(const M& model, const col::World& world, const Problem& pr, c
     if constexpr (sbmpc::GuardedModel<M>) {
       if (!model.valid(replay[i].state)) return "model guard at step " + std::to_string(i);
     }
-    if (i > 0 && !world.segment_free_fcl(Vec<3>(model.position(replay[i - 1].state)),
-                                         Vec<3>(model.position(replay[i].state))))
+    if (i > 0 &&
+        !world.segment_free_fcl(Vec<3>(model.position(replay[i - 1].state)), Vec<3>(model.position(replay[i].state))))
       return "FCL collision at step " + std::to_string(i);
   }
   if (!pr.goal.contains(model.position(replay.back().state))) return "goal not reached";
@@ -131,19 +130,23 @@ Family plan_family(const M& model, const char* dir, int first, int count, Shown*
     ++fam.successes;
     fam.lengths.push_back(plan.path_length);
     const std::string why = verify(model, world, pr, settings, plan);
-    if (why.empty()) ++fam.verified;
-    else fam.failures.push_back(std::string(name) + ": VERIFICATION FAILED: " + why);
+    if (why.empty())
+      ++fam.verified;
+    else
+      fam.failures.push_back(std::string(name) + ": VERIFICATION FAILED: " + why);
     if (shown && shown->path.empty()) {
       shown->label = std::string(dir) + "/" + name + ", " + std::to_string(plan.planning_time_s * 1e3).substr(0, 5) +
                      " ms, " + std::to_string(plan.expansions) + " expansions";
       for (const auto& o : sc.obstacles)
-        if (const auto* sp = std::get_if<col::Sphere>(&o)) shown->spheres.emplace_back(sp->center[0], sp->center[1], sp->center[2], sp->radius);
+        if (const auto* sp = std::get_if<col::Sphere>(&o))
+          shown->spheres.emplace_back(sp->center[0], sp->center[1], sp->center[2], sp->radius);
       for (const auto& p : plan.trajectory) shown->path.push_back(model.position(p.state));
       shown->start = model.position(pr.start);
       shown->goal = pr.goal.position;
       shown->goal_radius = pr.goal.radius;
     }
-    if ((k - first + 1) % 10 == 0 || k + 1 == first + count) std::fprintf(stderr, "\r  %s: planned %d/%d", dir, k - first + 1, count);
+    if ((k - first + 1) % 10 == 0 || k + 1 == first + count)
+      std::fprintf(stderr, "\r  %s: planned %d/%d", dir, k - first + 1, count);
   }
   std::fprintf(stderr, "\n");
   return fam;
@@ -158,8 +161,8 @@ void write_panel(std::ostream& f, const Shown& s, const char* color) {
   for (std::size_t i = 0; i < s.path.size(); ++i)
     f << (i ? "," : "") << "[" << s.path[i][0] << "," << s.path[i][1] << "," << s.path[i][2] << "]";
   f << "]}], \"points\": [{\"label\": \"start\", \"xyz\": [" << s.start[0] << "," << s.start[1] << "," << s.start[2]
-    << "], \"color\": \"g\", \"marker\": \"o\"}], \"goal\": [" << s.goal[0] << "," << s.goal[1] << "," << s.goal[2] << ","
-    << s.goal_radius << "]}";
+    << "], \"color\": \"g\", \"marker\": \"o\"}], \"goal\": [" << s.goal[0] << "," << s.goal[1] << "," << s.goal[2]
+    << "," << s.goal_radius << "]}";
 }
 
 }  // namespace
@@ -178,10 +181,14 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--count") count = std::stoi(value("--count"));
-      else if (a == "--first") first = std::stoi(value("--first"));
-      else if (a == "--out") out_dir = value("--out");
-      else if (a == "--no-plot") plot = false;
+      if (a == "--count")
+        count = std::stoi(value("--count"));
+      else if (a == "--first")
+        first = std::stoi(value("--first"));
+      else if (a == "--out")
+        out_dir = value("--out");
+      else if (a == "--no-plot")
+        plot = false;
       else {
         std::fprintf(stderr, "unknown argument '%s'\nusage: %s [--count N] [--first K] [--out DIR] [--no-plot]\n",
                      a.c_str(), argv[0]);
@@ -212,7 +219,8 @@ int main(int argc, char** argv) {
               "0.40 s / 1.02 s");
   std::printf("%-30s %9.2f ms %9.2f ms   %-24s\n", "median CPU time", 1e3 * median(d.times), 1e3 * median(f.times),
               "0.13 s / 0.46 s");
-  std::printf("%-30s %9.2f ms %9.2f ms\n", "max CPU time", d.times.empty() ? 0.0 : 1e3 * *std::max_element(d.times.begin(), d.times.end()),
+  std::printf("%-30s %9.2f ms %9.2f ms\n", "max CPU time",
+              d.times.empty() ? 0.0 : 1e3 * *std::max_element(d.times.begin(), d.times.end()),
               f.times.empty() ? 0.0 : 1e3 * *std::max_element(f.times.begin(), f.times.end()));
   std::printf("%-30s %12.0f %12.0f\n", "median expansions", median(d.expansions), median(f.expansions));
   std::printf("%-30s %10.1f m %10.1f m\n", "mean path length (successes)", mean(d.lengths), mean(f.lengths));
@@ -221,10 +229,11 @@ int main(int argc, char** argv) {
   for (const auto& s : d.failures) std::printf("  decoupled %s\n", s.c_str());
   for (const auto& s : f.failures) std::printf("  full      %s\n", s.c_str());
   if (d.successes < d.count || f.successes < f.count)
-    std::printf("Unsolved scenarios are reported as they are. A no_path after a handful of expansions means every\n"
-                "one of the 20 sampled 10-s controls from the start (or its few successors) leaves the bounds or\n"
-                "hits an obstacle: at 1.5 m/s a control update commits the vehicle to ~15 m, and the decoupled model\n"
-                "turns and dives slowly (eq. 2.29's identified gains), so an obstacle 10-15 m ahead can be unavoidable.\n");
+    std::printf(
+        "Unsolved scenarios are reported as they are. A no_path after a handful of expansions means every\n"
+        "one of the 20 sampled 10-s controls from the start (or its few successors) leaves the bounds or\n"
+        "hits an obstacle: at 1.5 m/s a control update commits the vehicle to ~15 m, and the decoupled model\n"
+        "turns and dives slowly (eq. 2.29's identified gains), so an obstacle 10-15 m ahead can be unavoidable.\n");
 
   if (plot && !shown_d.path.empty() && !shown_f.path.empty()) {
     std::filesystem::create_directories(out_dir);
@@ -241,8 +250,10 @@ int main(int argc, char** argv) {
     const auto png = out_dir / "sec_4_3_1_paths.png";
     const std::string cmd = "/usr/bin/python3 \"" SBMPC_SOURCE_DIR "/examples/plot_paths_3d.py\" \"" + data.string() +
                             "\" \"" + png.string() + "\"";
-    if (std::system(cmd.c_str()) == 0) std::printf("plot: %s\n", png.string().c_str());
-    else std::fprintf(stderr, "plot failed (needs /usr/bin/python3 with matplotlib); data in %s\n", data.c_str());
+    if (std::system(cmd.c_str()) == 0)
+      std::printf("plot: %s\n", png.string().c_str());
+    else
+      std::fprintf(stderr, "plot failed (needs /usr/bin/python3 with matplotlib); data in %s\n", data.c_str());
   }
   return d.verified == d.successes && f.verified == f.successes ? 0 : 1;
 }

@@ -5,6 +5,7 @@ usage: plot_paths_3d.py DATA.json OUT.png
 
 DATA:
   {"title": str, "columns": int (optional, default: all panels in one row),
+   "zlabel": str (optional, default: NED numbers),
    "panels": [{"title": str,
                "view": "3d" | "xz" | "xy" | "yz"   (optional, default "3d"),
                "spheres": [[x, y, z, r], ...]        (optional),
@@ -40,7 +41,7 @@ def sphere_mesh(x, y, z, r, n=10):
             z + r * np.outer(np.ones_like(u), np.cos(v)))
 
 
-def draw_3d(ax, panel):
+def draw_3d(ax, panel, zlabel):
     for x, y, z, r in panel.get("spheres", []):
         sx, sy, sz = sphere_mesh(x, y, z, r)
         ax.plot_surface(sx, sy, sz, color="0.6", alpha=0.35, linewidth=0, shade=True)
@@ -56,7 +57,7 @@ def draw_3d(ax, panel):
         ax.scatter(*q["xyz"], color=q.get("color", "k"), marker=q.get("marker", "o"), s=30, label=q.get("label"))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_zlabel(ZLABEL)
+    ax.set_zlabel(zlabel)
     equalize(ax, panel)
 
 
@@ -82,7 +83,7 @@ def equalize(ax, panel):
         pass
 
 
-def draw_2d(ax, panel, view):
+def draw_2d(ax, panel, view, zlabel):
     i, j = AXES[view[0]], AXES[view[1]]
     for s in panel.get("spheres", []):
         ax.add_patch(plt.Circle((s[i], s[j]), s[3], color="0.6", alpha=0.5))
@@ -94,7 +95,7 @@ def draw_2d(ax, panel, view):
         ax.plot(pts[:, i], pts[:, j], p.get("style", "-"), color=p.get("color", "b"), lw=1.6, label=p.get("label"))
     for q in panel.get("points", []):
         ax.plot(q["xyz"][i], q["xyz"][j], q.get("marker", "o"), color=q.get("color", "k"), label=q.get("label"))
-    names = {0: "x [m]", 1: "y [m]", 2: ZLABEL}
+    names = {0: "x [m]", 1: "y [m]", 2: zlabel}
     ax.set_xlabel(names[i])
     ax.set_ylabel(names[j])
     ax.set_aspect("equal", adjustable="datalim")
@@ -108,6 +109,7 @@ def main() -> int:
     with open(sys.argv[1]) as f:
         data = json.load(f)
     panels = data["panels"]
+    zlabel = data.get("zlabel", ZLABEL)
     cols = int(data.get("columns", len(panels))) or 1
     rows = (len(panels) + cols - 1) // cols
     fig = plt.figure(figsize=(5.6 * cols, 5.0 * rows))
@@ -115,10 +117,10 @@ def main() -> int:
         view = panel.get("view", "3d")
         if view == "3d":
             ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
-            draw_3d(ax, panel)
+            draw_3d(ax, panel, zlabel)
         else:
             ax = fig.add_subplot(rows, cols, k + 1)
-            draw_2d(ax, panel, view)
+            draw_2d(ax, panel, view, zlabel)
         ax.set_title(panel.get("title", ""), fontsize=9)
         handles, labels = ax.get_legend_handles_labels()
         if handles:

@@ -202,7 +202,7 @@ class Sbmpo {
     problem_ = problem;
     samples_.resize(static_cast<std::size_t>(settings_.branching));
     HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
-    sampler.generate(problem_.input_bounds, samples_);
+    sampler.generate(sampling_bounds(*model_, problem_.input_bounds), samples_);
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
     nodes_.clear();
     edges_.clear();

@@ -14,6 +14,9 @@
 ///    a discrete one-step map used instead of the integrator (discrete models);
 ///  - `bool valid(const Vec<state_dim>& x) const;` an extra guard evaluated at
 ///    every integration step (e.g. the theta = +-90 deg singularity of eq. 2.9);
+///  - `Bounds<input_dim> sampling_bounds(const Bounds<input_dim>&) const;` which
+///    inputs SBMPO samples: an input it does not sample is pinned by collapsing
+///    its bounds (min == max), so controls keep the model's full input vector;
 ///  - `Vec<state_dim> grid_resolution(double position_resolution) const;` the
 ///    model's implicit-grid cell sizes when the user gives one number (the
 ///    dissertation's "grid 0.1 m"): which coordinates are gridded and how.
@@ -57,6 +60,19 @@ template <class M>
 concept GuardedModel = DynamicsModel<M> && requires(const M& m, const StateOf<M>& x) {
   { m.valid(x) } -> std::convertible_to<bool>;
 };
+
+/// A model that chooses which input dimensions are sampled.
+template <class M>
+concept InputSamplingModel = DynamicsModel<M> && requires(const M& m, const Bounds<M::input_dim>& b) {
+  { m.sampling_bounds(b) } -> std::convertible_to<Bounds<M::input_dim>>;
+};
+
+/// The box SBMPO samples inputs from: the model's choice when it has one, else `bounds`.
+template <DynamicsModel M>
+[[nodiscard]] Bounds<M::input_dim> sampling_bounds(const M& model, const Bounds<M::input_dim>& bounds) {
+  if constexpr (InputSamplingModel<M>) return model.sampling_bounds(bounds);
+  else return bounds;
+}
 
 /// A model that says how a single grid resolution maps onto its coordinates.
 template <class M>

@@ -1,0 +1,420 @@
+// Reproduces section 4.3.2 (Figs. 4.14, 4.15) of Caldwell (2011): SBMPC over a
+// steep hill with the NPS AUV II decoupled model (eqs. 2.27-2.29) and full 6-DOF
+// model (eqs. 2.21-2.26), Table 4.6 constraints, Table 4.7 parameters (step
+// 0.5 s, control update 10 s, 20 samples, grid 0.5 m, f = g + 1.2 h). The
+// dissertation: the decoupled model reaches the goal (55.2 s of computation),
+// the full model finds no path ("the vehicle was too close to the steep hill",
+// "not enough momentum"), and the decoupled plan's controls replayed on the full
+// model do not clear the hill (Fig. 4.15b).
+//
+// Scene (the text gives no coordinates in 4.3.2; this is our reading of the
+// same hill as section 4.2.1, see docs/nps_auv2.md):
+//  - start (-4, 17, -18) and goal (19, 7, -14) of sec. 4.2.1, goal radius 2 m
+//    (the 4.3.1 files' value); the vehicle starts at rest (the 4.2.1 start pose
+//    gives no velocity; "too close ... to gain momentum"), heading at the goal
+//    (at rest the fins have no authority, so the 4.2.1 heading 0 deg, 23.5 deg
+//    off the goal, is unreachable for both dynamic models: printed below);
+//  - the hill: six spheres of radius 5 m, centres on the line x = 12 m at
+//    y = -2.5, 3.5, ..., 27.5 m (a ridge across the whole y range of the scene),
+//    tops at z_top; "highest point 8 m" read as 8 m above the z = -20 m floor
+//    (z_top = -12). The numbers are used as written, in NED: see the note below;
+//  - positions bounded by the 4.2.1 scene box of Table 4.5 (x, y in [-5, 30] m),
+//    everything else by Table 4.6 (so the ridge cannot be bypassed).
+// NED note: with the dissertation's numbers taken literally (the scenario
+// format's rule), z increases "over" the hill, which in NED is a dive: the hill
+// hangs from the shallow side. The models are nearly mirror-symmetric in heave
+// and pitch (W = B; only the zG righting moment and small coefficient
+// asymmetries differ), and the mirrored scene (z -> -z, a hill rising from the
+// seabed) is planned too, to show the outcome does not depend on this reading.
+//
+// Usage: 06_sec_4_3_2_steep_hill [--max-expansions N] [--out DIR] [--no-plot]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/core.hpp>
+#include <sbmpc/models/nps_auv2_decoupled.hpp>
+#include <sbmpc/models/nps_auv2_full.hpp>
+#include <string>
+#include <vector>
+
+namespace {
+
+using sbmpc::Vec;
+namespace col = sbmpc::collision;
+using Decoupled = sbmpc::models::NpsAuv2Decoupled;
+using Full = sbmpc::models::NpsAuv2Full;
+using State = Vec<12>;
+using Input = Vec<5>;
+constexpr double deg = std::numbers::pi / 180.0;
+
+struct Scene {
+  std::string name;
+  double z_top = -12.0;  ///< hill tops [m]; NaN: no hill
+  double mirror = 1.0;   ///< -1: every z negated (a hill rising from the seabed in NED)
+  bool aim = true;       ///< start heading at the goal (else the 4.2.1 pose's 0 deg)
+  Vec<3> start = Vec<3>(-4.0, 17.0, -18.0);
+  Vec<3> goal = Vec<3>(19.0, 7.0, -14.0);
+  double goal_radius = 2.0;
+  double radius = 5.0;    ///< sphere radius [m]
+  double ridge_x = 12.0;  ///< x of the ridge line [m]
+
+  [[nodiscard]] std::vector<Vec<4>> spheres() const {
+    std::vector<Vec<4>> out;
+    if (std::isnan(z_top)) return out;
+    for (int i = 0; i < 6; ++i) out.emplace_back(ridge_x, -2.5 + 6.0 * i, mirror * (z_top - radius), radius);
+    return out;
+  }
+  [[nodiscard]] col::World world() const {
+    col::World w(3);
+    for (const auto& s : spheres()) w.add(col::Sphere{Eigen::Vector3d(s[0], s[1], s[2]), s[3]});
+    return w;
+  }
+  [[nodiscard]] Vec<3> start_pos() const { return Vec<3>(start[0], start[1], mirror * start[2]); }
+  [[nodiscard]] Vec<3> goal_pos() const { return Vec<3>(goal[0], goal[1], mirror * goal[2]); }
+  [[nodiscard]] State start_state() const {
+    State x = State::Zero();  // at rest
+    x.segment<3>(6) = start_pos();
+    if (aim) x[11] = std::atan2(goal[1] - start[1], goal[0] - start[0]);
+    return x;
+  }
+  [[nodiscard]] sbmpc::Bounds<12> state_bounds() const {
+    auto b = Full::table_4_6_state_bounds();
+    b.min[6] = b.min[7] = -5.0;  // Table 4.5's scene box in x, y
+    b.max[6] = b.max[7] = 30.0;
+    if (mirror < 0) {  // z in [-20, 5] mirrored
+      b.min[8] = -5.0;
+      b.max[8] = 20.0;
+    }
+    return b;
+  }
+};
+
+sbmpc::Settings<12> table_4_7(std::size_t max_expansions) {
+  sbmpc::Settings<12> s;
+  s.branching = 20;
+  s.grid_resolution = Full{}.grid_resolution(0.5);
+  s.integration_step = 0.5;
+  s.control_period = 10.0;
+  s.g_weight = 1.0;
+  s.h_weight = 1.2;
+  s.max_expansions = max_expansions;
+  s.time_limit = 0.0;  // the expansion budget bounds the search
+  return s;
+}
+
+template <class M>
+struct Run {
+  sbmpc::Plan<12, 5> plan;
+  typename sbmpc::Sbmpo<M, col::World>::Problem problem;
+  std::string verification;  ///< "" when the plan passed every check
+};
+
+template <class M>
+Run<M> plan_scene(const M& model, const Scene& sc, const col::World& world, const sbmpc::Settings<12>& s) {
+  Run<M> r;
+  r.problem.start = sc.start_state();
+  r.problem.goal = {sc.goal_pos(), sc.goal_radius};
+  r.problem.state_bounds = sc.state_bounds();
+  r.problem.input_bounds = model.sampling_bounds(model.default_input_bounds());
+  sbmpc::Sbmpo<M, col::World> planner(model, world, s);
+  r.plan = planner.plan(r.problem);
+  if (r.plan.status == sbmpc::PlanStatus::success) {
+    const auto replay = sbmpc::simulate(model, s.integrator, s.integration_step, r.problem.start, r.plan.controls);
+    if (replay.size() != r.plan.trajectory.size()) r.verification = "replay length";
+    for (std::size_t i = 0; i < replay.size() && r.verification.empty(); ++i) {
+      if (replay[i].state != r.plan.trajectory[i].state)
+        r.verification = "replay differs";
+      else if (!r.problem.state_bounds.contains(replay[i].state))
+        r.verification = "state bounds";
+      else if (i > 0 && !world.segment_free_fcl(Vec<3>(model.position(replay[i - 1].state)),
+                                                Vec<3>(model.position(replay[i].state))))
+        r.verification = "FCL collision";
+    }
+    if (r.verification.empty() && !r.problem.goal.contains(model.position(replay.back().state)))
+      r.verification = "goal";
+  }
+  return r;
+}
+
+/// Open-loop replay of `controls` on `model`: where it first breaks a constraint, and how close it gets to the goal.
+struct Replay {
+  std::vector<State> states;
+  double t_violation = -1.0;
+  std::string violation;
+  double min_goal_distance = 1e300;
+  bool goal_reached = false;
+};
+
+template <class M, class Problem>
+Replay replay_on(const M& model, const Problem& pr, const col::World& world, const sbmpc::Settings<12>& s,
+                 const std::vector<sbmpc::ControlSegment<5>>& controls) {
+  Replay out;
+  const auto traj = sbmpc::simulate(model, s.integrator, s.integration_step, pr.start, controls);
+  for (std::size_t i = 0; i < traj.size(); ++i) {
+    if (out.t_violation >= 0.0) break;  // the path ends where it breaks a constraint
+    out.states.push_back(traj[i].state);
+    const Vec<3> p = model.position(traj[i].state);
+    out.min_goal_distance = std::min(out.min_goal_distance, (p - pr.goal.position).norm());
+    if (pr.goal.contains(p)) {
+      out.goal_reached = true;
+      break;
+    }
+    if (!pr.state_bounds.contains(traj[i].state)) {
+      out.t_violation = traj[i].t;
+      out.violation = "state bounds";
+    } else if (i > 0 && !world.segment_free_fcl(Vec<3>(model.position(traj[i - 1].state)), p)) {
+      out.t_violation = traj[i].t;
+      out.violation = "hits the hill";
+    }
+  }
+  return out;
+}
+
+/// Height gained toward the crest (NED +z, the direction over the literal-number
+/// hill) at each distance, under the strongest constant dive command.
+template <class M>
+std::vector<double> envelope(const M& model, double u0, const Input& u, const std::vector<double>& at) {
+  State x = State::Zero();
+  x[0] = u0;
+  std::vector<double> out;
+  std::size_t k = 0;
+  for (int step = 0; step < 4000 && k < at.size(); ++step) {
+    x = sbmpc::integrate_step(model, sbmpc::Integrator::euler, x, u, 0.5);
+    while (k < at.size() && x[6] >= at[k]) {
+      out.push_back(x[8]);
+      ++k;
+    }
+  }
+  while (out.size() < at.size()) out.push_back(std::nan(""));
+  return out;
+}
+
+void write_points(std::ostream& f, const std::vector<State>& xs) {
+  f << "[";
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    f << (i ? "," : "") << "[" << xs[i][6] << "," << xs[i][7] << "," << xs[i][8] << "]";
+  f << "]";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t max_expansions = 200000;
+  std::filesystem::path out_dir = "sec_4_3_2_out";
+  bool plot = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s: missing value\n", name);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--max-expansions")
+        max_expansions = std::stoul(value("--max-expansions"));
+      else if (a == "--out")
+        out_dir = value("--out");
+      else if (a == "--no-plot")
+        plot = false;
+      else {
+        std::fprintf(stderr, "unknown argument '%s'\nusage: %s [--max-expansions N] [--out DIR] [--no-plot]\n",
+                     a.c_str(), argv[0]);
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "%s: expected a number\n", a.c_str());
+      return 2;
+    }
+  }
+  if (max_expansions < 1) {
+    std::fprintf(stderr, "--max-expansions: must be >= 1\n");
+    return 2;
+  }
+
+  const Decoupled decoupled;
+  const Full full;
+  const auto settings = table_4_7(max_expansions);
+
+  // 1. Why: the climb envelopes (strongest constant command: n = 1500 rpm, delta_s = +22 deg,
+  //    full model also bow planes -22 deg; z gain at each distance travelled).
+  const std::vector<double> at{4, 8, 12, 16, 20, 24};
+  Input cmd_d = Input::Zero(), cmd_f = Input::Zero();
+  cmd_d[1] = cmd_f[1] = 22.0 * deg;
+  cmd_f[2] = cmd_f[3] = -22.0 * deg;
+  cmd_d[4] = cmd_f[4] = 1500.0;
+  std::printf("Section 4.3.2 steep hill. Climb envelopes: height gained (m) after x metres, strongest dive command\n");
+  std::printf("  %-28s", "x [m]");
+  for (double s : at) std::printf(" %6.0f", s);
+  std::printf("\n");
+  for (double u0 : {0.0, 1.5}) {
+    const auto ed = envelope(decoupled, u0, cmd_d, at), ef = envelope(full, u0, cmd_f, at);
+    std::printf("  decoupled, from u = %.1f m/s ", u0);
+    for (double v : ed) std::printf(" %6.2f", v);
+    std::printf("\n  full 6-DOF, from u = %.1f m/s", u0);
+    for (double v : ef) std::printf(" %6.2f", v);
+    std::printf("\n");
+  }
+  std::printf(
+      "  From rest the decoupled model out-climbs the full one over the first ~20 m (its pitch subsystem,\n"
+      "  eq. 2.29, is speed-independent; the full model's fin lift grows with u^2): the dissertation's\n"
+      "  mechanism. From 1.5 m/s the full model out-climbs the decoupled one several times over.\n\n");
+
+  // 2. The scenes.
+  std::vector<Scene> scenes;
+  {
+    Scene s;
+    s.name = "text hill (tops 8 m above the z = -20 floor)";
+    s.z_top = -12.0;
+    scenes.push_back(s);
+    s.name = "lower hill (tops 5 m above the floor)";
+    s.z_top = -15.0;
+    scenes.push_back(s);
+    s.name = "lower hill, mirrored z (rising from the seabed)";
+    s.mirror = -1.0;
+    scenes.push_back(s);
+    s.name = "no hill";
+    s.mirror = 1.0;
+    s.z_top = std::nan("");
+    scenes.push_back(s);
+    s.name = "no hill, 4.2.1 heading 0 deg";
+    s.aim = false;
+    scenes.push_back(s);
+  }
+  std::printf("Start at rest at (-4, 17, -18), goal (19, 7, -14) r = 2 m; budget %zu expansions per plan.\n",
+              max_expansions);
+  std::printf("%-48s %-30s %-22s %s\n", "scene", "decoupled", "full 6-DOF", "decoupled controls on full");
+  struct Kept {
+    Run<Decoupled> d;
+    Run<Full> f;
+    Replay r;
+    Scene scene;
+  };
+  std::vector<Kept> kept;
+  bool all_verified = true;
+  for (const Scene& sc : scenes) {
+    const col::World world = sc.world();
+    Kept k{plan_scene(decoupled, sc, world, settings), plan_scene(full, sc, world, settings), {}, sc};
+    char dtext[64], ftext[64], rtext[96] = "-";
+    std::snprintf(dtext, sizeof dtext, "%s (%zu exp, %.0f ms)", std::string(sbmpc::to_string(k.d.plan.status)).c_str(),
+                  k.d.plan.expansions, 1e3 * k.d.plan.planning_time_s);
+    std::snprintf(ftext, sizeof ftext, "%s (%zu exp)", std::string(sbmpc::to_string(k.f.plan.status)).c_str(),
+                  k.f.plan.expansions);
+    if (k.d.plan.status == sbmpc::PlanStatus::success) {
+      all_verified = all_verified && k.d.verification.empty();
+      k.r = replay_on(full, k.d.problem, world, settings, k.d.plan.controls);
+      if (k.r.goal_reached)
+        std::snprintf(rtext, sizeof rtext, "reaches the goal");
+      else if (k.r.t_violation >= 0)
+        std::snprintf(rtext, sizeof rtext, "%s at t = %.1f s (closest %.1f m)", k.r.violation.c_str(), k.r.t_violation,
+                      k.r.min_goal_distance);
+      else
+        std::snprintf(rtext, sizeof rtext, "misses the goal by %.1f m", k.r.min_goal_distance);
+    }
+    if (k.f.plan.status == sbmpc::PlanStatus::success) all_verified = all_verified && k.f.verification.empty();
+    std::printf("%-48s %-30s %-22s %s\n", sc.name.c_str(), dtext, ftext, rtext);
+    kept.push_back(std::move(k));
+  }
+
+  // 3. Beside the dissertation.
+  const Kept& text = kept[0];
+  const Kept& low = kept[1];
+  const Kept& open = kept[3];
+  auto ok = [](const auto& run) { return run.plan.status == sbmpc::PlanStatus::success; };
+  std::printf("\nBeside the dissertation (decoupled: path, 55.2 s; full: no path; replay: does not clear the hill):\n");
+  std::printf("  text hill : decoupled %s, full %s -> %s\n", ok(text.d) ? "path" : "no path",
+              ok(text.f) ? "path" : "no path",
+              ok(text.d) && !ok(text.f) ? "REPRODUCED"
+              : !ok(text.d)             ? "NOT reproduced: from rest neither model gains the 6 m to the crest in the\n"
+                                          "              ~12 m before the ridge (envelopes above; the sampled graph is exhausted)"
+                                        : "NOT reproduced: the full model found a path");
+  std::printf("  lower hill: decoupled %s (%.1f ms, %.1f m, %.1f s of motion), full %s, replay %s -> %s\n",
+              ok(low.d) ? "path" : "no path", 1e3 * low.d.plan.planning_time_s, low.d.plan.path_length,
+              low.d.plan.trajectory.empty() ? 0.0 : low.d.plan.trajectory.back().t, ok(low.f) ? "path" : "no path",
+              low.r.goal_reached ? "reaches the goal" : "fails",
+              ok(low.d) && !ok(low.f) && !low.r.goal_reached ? "all three outcomes REPRODUCED" : "NOT reproduced");
+  std::printf("  no hill   : decoupled %s, full %s (with 20 samples; see the sample-count sweep below)\n",
+              ok(open.d) ? "path" : "no path", ok(open.f) ? "path" : "no path");
+  std::printf("  mirrored  : decoupled %s, full %s (same outcome as the literal-number scene: %s)\n",
+              ok(kept[2].d) ? "path" : "no path", ok(kept[2].f) ? "path" : "no path",
+              ok(kept[2].d) == ok(low.d) && ok(kept[2].f) == ok(low.f) ? "yes" : "NO");
+
+  // 4. Is the full model's failure a property of the 20-sample graph? Sweep the sample count.
+  std::printf("\nSample-count sweep (B input samples per expansion, otherwise Table 4.7):\n");
+  std::printf("  %-12s %-34s %-34s\n", "B", "lower hill: decoupled / full", "no hill: decoupled / full");
+  bool full_never_clears_low_hill = true, full_finds_open_water = false;
+  for (int b : {20, 40, 80, 160}) {
+    auto sb = settings;
+    sb.branching = b;
+    std::printf("  %-12d", b);
+    for (const Kept* k : {&low, &open}) {
+      const col::World world = k->scene.world();
+      const auto d = plan_scene(decoupled, k->scene, world, sb);
+      const auto f = plan_scene(full, k->scene, world, sb);
+      if (k == &low && ok(f)) full_never_clears_low_hill = false;
+      if (k == &open && ok(f)) full_finds_open_water = true;
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%s / %s", std::string(sbmpc::to_string(d.plan.status)).c_str(),
+                    std::string(sbmpc::to_string(f.plan.status)).c_str());
+      std::printf(" %-34s", cell);
+    }
+    std::printf("\n");
+  }
+  std::printf("  -> the full model %s the lower hill at any sample count tried%s\n",
+              full_never_clears_low_hill ? "never clears" : "DOES clear",
+              full_finds_open_water
+                  ? "; without the hill it does reach the goal with more\n"
+                    "     samples, so its 20-sample failure there is a sampling artifact, the hill's is not"
+                  : "");
+
+  if (plot && ok(low.d)) {
+    std::filesystem::create_directories(out_dir);
+    const auto data = out_dir / "sec_4_3_2_hill.json";
+    {
+      std::ofstream f(data);
+      const auto spheres = low.scene.spheres();
+      auto panel = [&](const char* title, const char* view, const std::vector<State>& xs, const char* label,
+                       const char* color) {
+        f << "{\"title\": \"" << title << "\", \"view\": \"" << view << "\", \"spheres\": [";
+        for (std::size_t i = 0; i < spheres.size(); ++i)
+          f << (i ? "," : "") << "[" << spheres[i][0] << "," << spheres[i][1] << "," << spheres[i][2] << ","
+            << spheres[i][3] << "]";
+        f << "], \"paths\": [{\"label\": \"" << label << "\", \"color\": \"" << color << "\", \"points\": ";
+        write_points(f, xs);
+        const Vec<3> s = low.scene.start_pos(), g = low.scene.goal_pos();
+        f << "}], \"points\": [{\"label\": \"start\", \"xyz\": [" << s[0] << "," << s[1] << "," << s[2]
+          << "], \"color\": \"g\", \"marker\": \"o\"}], \"goal\": [" << g[0] << "," << g[1] << "," << g[2] << ","
+          << low.scene.goal_radius << "]}";
+      };
+      std::vector<State> dpath;
+      for (const auto& p : low.d.plan.trajectory) dpath.push_back(p.state);
+      f << "{\"title\": \"Section 4.3.2, lower hill: (a) decoupled plan (Fig. 4.14), (b) its controls on the full "
+           "model (Fig. 4.15b); the full model itself finds no path (Fig. 4.15a)\", \"columns\": 2, \"panels\": [";
+      panel("(a) decoupled model: SBMPC path", "3d", dpath, "decoupled plan", "tab:orange");
+      f << ",";
+      panel("(b) full model, decoupled controls", "3d", low.r.states, "full-model replay", "tab:blue");
+      f << ",";
+      panel("(a) side view", "xz", dpath, "decoupled plan", "tab:orange");
+      f << ",";
+      panel("(b) side view", "xz", low.r.states, "full-model replay", "tab:blue");
+      f << "]}\n";
+    }
+    const auto png = out_dir / "sec_4_3_2_hill.png";
+    const std::string cmd = "/usr/bin/python3 \"" SBMPC_SOURCE_DIR "/examples/plot_paths_3d.py\" \"" + data.string() +
+                            "\" \"" + png.string() + "\"";
+    if (std::system(cmd.c_str()) == 0)
+      std::printf("plot: %s\n", png.string().c_str());
+    else
+      std::fprintf(stderr, "plot failed (needs /usr/bin/python3 with matplotlib); data in %s\n", data.c_str());
+  }
+  if (!all_verified) {
+    std::fprintf(stderr, "a returned plan failed verification\n");
+    return 1;
+  }
+  return 0;
+}

@@ -9,23 +9,28 @@
 
 namespace sbmpc {
 
-/// Advance `x` by `dt` under constant input `u`.
-template <DynamicsModel M>
-[[nodiscard]] StateOf<M> integrate_step(const M& model, Integrator integrator, const StateOf<M>& x,
-                                        const InputOf<M>& u, double dt) {
+/// Advance `x` by `dt` under constant input `u` with the integrator fixed at compile time.
+template <Integrator Method, DynamicsModel M>
+[[nodiscard]] StateOf<M> integrate_step(const M& model, const StateOf<M>& x, const InputOf<M>& u, double dt) {
   if constexpr (DiscreteStepModel<M>) {
-    (void)integrator;
     return model.step(x, u, dt);
+  } else if constexpr (Method == Integrator::euler) {
+    return x + dt * model.derivative(x, u);  // x(k+1) = x(k) + T f(x(k), u)
   } else {
-    if (integrator == Integrator::euler) {
-      return x + dt * model.derivative(x, u);  // x(k+1) = x(k) + T f(x(k), u)
-    }
     const StateOf<M> k1 = model.derivative(x, u);
     const StateOf<M> k2 = model.derivative(x + 0.5 * dt * k1, u);
     const StateOf<M> k3 = model.derivative(x + 0.5 * dt * k2, u);
     const StateOf<M> k4 = model.derivative(x + dt * k3, u);
     return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
+}
+
+/// Advance `x` by `dt` under constant input `u` (same arithmetic as the template above).
+template <DynamicsModel M>
+[[nodiscard]] StateOf<M> integrate_step(const M& model, Integrator integrator, const StateOf<M>& x,
+                                        const InputOf<M>& u, double dt) {
+  return integrator == Integrator::euler ? integrate_step<Integrator::euler>(model, x, u, dt)
+                                         : integrate_step<Integrator::rk4>(model, x, u, dt);
 }
 
 /// Number of integration steps of length `dt` in a control held for `duration`.

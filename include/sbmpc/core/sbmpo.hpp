@@ -343,13 +343,18 @@ class Sbmpo {
   /// Integrate sample `s` from `x` for one control period, checking bounds, the
   /// model guard and the swept segment at every step; stop early in the goal.
   [[nodiscard]] Rollout rollout(const State& x0, std::uint32_t s) const {
+    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, s)
+                                                     : rollout<Integrator::rk4>(x0, s);
+  }
+  template <Integrator Method>
+  [[nodiscard]] Rollout rollout(const State& x0, std::uint32_t s) const {
     Rollout r;
     const Input& u = samples_[s];
     const double dt = settings_.integration_step;
     State x = x0;
     Position p = model_->position(x);
     for (std::uint32_t k = 1; k <= steps_per_edge_; ++k) {
-      const State xn = integrate_step(*model_, settings_.integrator, x, u, dt);
+      const State xn = integrate_step<Method>(*model_, x, u, dt);
       if (!problem_.state_bounds.contains(xn)) return r;
       if constexpr (GuardedModel<M>) {
         if (!model_->valid(xn)) return r;

@@ -245,7 +245,7 @@ TEST_CASE("scenario: model defaults (Tables 4.2, 4.5-4.7) apply to absent fields
     const io::Scenario s = io::parse_scenario(
         R"({"model":"kinematic3d","start":{"state":[0,0,-5,0,0,0]},"goal":{"position":[5,5,-5],"radius":0.5}})");
     CHECK(s.settings.branching == 25);
-    CHECK(s.settings.g_weight == 1.0);
+    CHECK(s.settings.g_weight == 0.8);  // Table 4.2 weights, see docs/kinematic3d.md
     CHECK(s.settings.grid_resolution ==
           Eigen::VectorXd(sbmpc::default_grid_resolution(sbmpc::models::Kinematic3D{}, 0.1)));
     const auto b = sbmpc::models::Kinematic3D{}.default_input_bounds();

@@ -20,17 +20,40 @@
 ///    distance), because a segment's distance to a planar face is affine in
 ///    its parameter away from the face's boundary.
 ///
+///  - heightmap (3D): one grid item per heightmap cell, standing for the
+///    column P between `base` and the cell's two surface triangles. The
+///    segment meets P iff, on the part of it whose x-y projection lies in
+///    one triangle's projection (an interval of t, clipped against the three
+///    edge lines: orient() is affine in t), both "z(t) below the triangle's
+///    plane" and "z(t) >= base" hold somewhere (both affine in t): exact,
+///    with no sampling along the segment. With a vehicle radius r > 0 and no
+///    intersection, the distance to the terrain solid K is the distance to
+///    its boundary, which is covered by the cells' top triangles, the outer
+///    side faces (skirts) of the footprint's border cells and the cells'
+///    bottom squares; each is tested with an exact segment-triangle distance
+///    (endpoint-triangle and segment-edge distances, plus the crossing test)
+///    or the exact segment-AABB distance (bottom). Interior vertical faces
+///    between cells lie inside K and are not needed.
+///
 /// The FCL reference path models the same sets with fcl::Sphered /
 /// fcl::Boxd (3D), fcl::Cylinderd / tall fcl::Boxd (2D prisms, +-tall_half
 /// in z, queries at z = 0), and polygons as the union of convex triangular
 /// prisms (fcl::Convexd) from an ear-clipping triangulation, so points deep
 /// inside a polygon are detected (a surface mesh would miss them).
+/// A heightmap is one fcl::BVHModel<OBBRSS> of its closed boundary mesh (top
+/// surface, four skirts down to the base, bottom). FCL's mesh test reports
+/// contact with triangles only, so a query that touches no triangle is
+/// then classified by a probe: a thin FCL capsule from its first point
+/// straight up past the highest depth hits the mesh iff that point is
+/// inside (the surface is a graph over the footprint).
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
@@ -271,6 +294,95 @@ bool prism_segment_within(const V2* v, std::uint32_t n, double z0, double z1, co
   return false;
 }
 
+// ------------------------------------------------------- triangle distances
+
+/// Squared distance from p to the triangle (t0, t1, t2) (Ericson, Real-Time
+/// Collision Detection, 5.1.5); a degenerate triangle is treated as its edges.
+double point_triangle_dist2(const V3& p, const V3& t0, const V3& t1, const V3& t2) {
+  const V3 ab = t1 - t0;
+  const V3 ac = t2 - t0;
+  if (ab.cross(ac).squaredNorm() == 0.0)
+    return std::min(
+        {point_segment_dist2<3>(p, t0, t1), point_segment_dist2<3>(p, t1, t2), point_segment_dist2<3>(p, t2, t0)});
+  const V3 ap = p - t0;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return ap.squaredNorm();
+  const V3 bp = p - t1;
+  const double d3 = ab.dot(bp);
+  const double d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return bp.squaredNorm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return (ap - (d1 / (d1 - d3)) * ab).squaredNorm();
+  const V3 cp = p - t2;
+  const double d5 = ab.dot(cp);
+  const double d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return cp.squaredNorm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return (ap - (d2 / (d2 - d6)) * ac).squaredNorm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+    return (bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * V3(t2 - t1)).squaredNorm();
+  const double denom = 1.0 / (va + vb + vc);
+  return (ap - (vb * denom) * ab - (vc * denom) * ac).squaredNorm();
+}
+
+/// Is the segment a-b within sqrt(r2) of the triangle (t0, t1, t2)? Exact:
+/// either the segment crosses the triangle, or the distance is attained at
+/// an end of the segment or between the segment and a triangle edge.
+bool segment_triangle_within(const V3& a, const V3& b, const V3& t0, const V3& t1, const V3& t2, double r2) {
+  const V3 n = (t1 - t0).cross(t2 - t0);
+  if (n.squaredNorm() > 0.0) {
+    const double da = n.dot(a - t0);
+    const double db = n.dot(b - t0);
+    if (((da <= 0.0 && db >= 0.0) || (da >= 0.0 && db <= 0.0)) && da != db) {
+      const V3 q = a + (da / (da - db)) * (b - a);
+      if ((t1 - t0).cross(q - t0).dot(n) >= 0.0 && (t2 - t1).cross(q - t1).dot(n) >= 0.0 &&
+          (t0 - t2).cross(q - t2).dot(n) >= 0.0)
+        return true;
+    }
+  }
+  if (r2 <= 0.0) {
+    // Coplanar or touching cases at zero distance.
+    if (point_triangle_dist2(a, t0, t1, t2) <= 0.0 || point_triangle_dist2(b, t0, t1, t2) <= 0.0) return true;
+    return segment_segment_dist2_3d(a, b, t0, t1) <= 0.0 || segment_segment_dist2_3d(a, b, t1, t2) <= 0.0 ||
+           segment_segment_dist2_3d(a, b, t2, t0) <= 0.0;
+  }
+  return point_triangle_dist2(a, t0, t1, t2) <= r2 || point_triangle_dist2(b, t0, t1, t2) <= r2 ||
+         segment_segment_dist2_3d(a, b, t0, t1) <= r2 || segment_segment_dist2_3d(a, b, t1, t2) <= r2 ||
+         segment_segment_dist2_3d(a, b, t2, t0) <= r2;
+}
+
+/// Does the segment a-b meet the column {(x, y) in the projection of the
+/// counter-clockwise (in x-y) triangle q0 q1 q2, base <= z <= its plane}?
+/// Exact: every condition is affine in the segment parameter t.
+bool segment_column_hit(const V3& a, const V3& b, const V3& q0, const V3& q1, const V3& q2, double base) {
+  double t0 = 0.0;
+  double t1 = 1.0;
+  // Keep the t in [t0, t1] where (1 - t) fa + t fb >= 0.
+  auto keep_nonneg = [&](double fa, double fb) {
+    if (fa >= 0.0 && fb >= 0.0) return true;
+    if (fa < 0.0 && fb < 0.0) return false;
+    const double t = fa / (fa - fb);
+    if (fa < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    return t0 <= t1;
+  };
+  const V2 a2 = a.head<2>();
+  const V2 b2 = b.head<2>();
+  const V2 p0 = q0.head<2>();
+  const V2 p1 = q1.head<2>();
+  const V2 p2 = q2.head<2>();
+  if (!keep_nonneg(orient(p0, p1, a2), orient(p0, p1, b2))) return false;
+  if (!keep_nonneg(orient(p1, p2, a2), orient(p1, p2, b2))) return false;
+  if (!keep_nonneg(orient(p2, p0, a2), orient(p2, p0, b2))) return false;
+  const V3 n = (q1 - q0).cross(q2 - q0);                           // n.z() > 0: points up
+  if (!keep_nonneg(-n.dot(a - q0), -n.dot(b - q0))) return false;  // below the plane
+  return keep_nonneg(a.z() - base, b.z() - base);                  // above the base
+}
+
 // ------------------------------------------------------ obstacle validation
 
 void require(bool ok, const char* what) {
@@ -370,6 +482,36 @@ std::vector<std::array<std::uint32_t, 3>> triangulate(const std::vector<V2>& v) 
   return tris;
 }
 
+/// Rows, columns and depth range of a validated heightmap.
+struct TerrainShape {
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+  double z_min = inf;
+  double z_max = -inf;
+};
+
+TerrainShape check_heightmap(const Heightmap& t) {
+  TerrainShape g;
+  g.rows = t.depths.size();
+  require(g.rows >= 2, "heightmap needs at least 2 rows of depths");
+  g.cols = t.depths[0].size();
+  require(g.cols >= 2, "heightmap needs at least 2 depths per row");
+  for (const auto& row : t.depths) {
+    require(row.size() == g.cols, "heightmap rows must all have the same length");
+    for (const double z : row) {
+      require(std::isfinite(z), "heightmap depth is not finite");
+      g.z_min = std::min(g.z_min, z);
+      g.z_max = std::max(g.z_max, z);
+    }
+  }
+  require(g.rows * g.cols <= (std::size_t{1} << 24), "heightmap has more than 2^24 depths");
+  require(std::isfinite(t.cell) && t.cell > 0.0, "heightmap cell must be finite and > 0");
+  require(t.origin.allFinite(), "heightmap origin is not finite");
+  require(!t.base || std::isfinite(*t.base), "heightmap base is not finite");
+  require(!t.base || *t.base <= g.z_min, "heightmap base is above its lowest depth");
+  return g;
+}
+
 // ------------------------------------------------------------------- FCL
 
 using FclObject = fcl::CollisionObjectd;
@@ -399,12 +541,58 @@ std::shared_ptr<fcl::Convexd> make_prism(const V2& a, const V2& b, const V2& c, 
   return std::make_shared<fcl::Convexd>(verts, 5, faces);
 }
 
+/// The closed boundary mesh of a heightmap's solid: the top surface (two
+/// triangles per cell, diagonal (i, j)-(i+1, j+1)), the four skirts down to
+/// the base and the bottom, as an FCL BVH (OBBRSS).
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_terrain_mesh(const Heightmap& t, double base) {
+  const std::size_t rows = t.depths.size();
+  const std::size_t cols = t.depths[0].size();
+  std::vector<V3> pts;
+  pts.reserve(2 * rows * cols);
+  for (const bool bottom : {false, true})  // the surface vertices, then the same (x, y) at the base
+    for (std::size_t i = 0; i < rows; ++i)
+      for (std::size_t j = 0; j < cols; ++j)
+        pts.emplace_back(t.origin.x() + static_cast<double>(j) * t.cell, t.origin.y() + static_cast<double>(i) * t.cell,
+                         bottom ? base : t.depths[i][j]);
+  auto top = [cols](std::size_t i, std::size_t j) { return static_cast<int>(i * cols + j); };
+  const int below = static_cast<int>(rows * cols);
+  std::vector<fcl::Triangle> tris;
+  for (std::size_t i = 0; i + 1 < rows; ++i) {
+    for (std::size_t j = 0; j + 1 < cols; ++j) {
+      const int v00 = top(i, j), v10 = top(i, j + 1), v01 = top(i + 1, j), v11 = top(i + 1, j + 1);
+      tris.emplace_back(v00, v10, v11);
+      tris.emplace_back(v00, v11, v01);
+      tris.emplace_back(v00 + below, v11 + below, v10 + below);
+      tris.emplace_back(v00 + below, v01 + below, v11 + below);
+    }
+  }
+  auto skirt = [&](int v, int w) {
+    tris.emplace_back(v, w, w + below);
+    tris.emplace_back(v, w + below, v + below);
+  };
+  for (std::size_t j = 0; j + 1 < cols; ++j) {
+    skirt(top(0, j), top(0, j + 1));
+    skirt(top(rows - 1, j + 1), top(rows - 1, j));
+  }
+  for (std::size_t i = 0; i + 1 < rows; ++i) {
+    skirt(top(i + 1, 0), top(i, 0));
+    skirt(top(i, cols - 1), top(i + 1, cols - 1));
+  }
+  auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  mesh->beginModel(static_cast<int>(tris.size()), static_cast<int>(pts.size()));
+  mesh->addSubModel(pts, tris);
+  mesh->endModel();
+  return mesh;
+}
+
 /// Per-thread FCL query objects, reused by every query of that thread.
 struct FclScratch {
   std::shared_ptr<fcl::Sphered> sphere = std::make_shared<fcl::Sphered>(1.0);
   std::shared_ptr<fcl::Capsuled> capsule = std::make_shared<fcl::Capsuled>(1.0, 1.0);
+  std::shared_ptr<fcl::Capsuled> probe = std::make_shared<fcl::Capsuled>(1.0, 1.0);
   FclObject sphere_obj{sphere};
   FclObject capsule_obj{capsule};
+  FclObject probe_obj{probe};
   fcl::CollisionRequestd request{};
   fcl::CollisionResultd result{};
   bool hit = false;
@@ -427,7 +615,10 @@ bool fcl_stop_at_first_contact(FclObject* o1, FclObject* o2, void* data) {
 
 /// One obstacle in the registry, with everything derived from it at add().
 struct Entry {
-  Obstacle shape;
+  Obstacle shape;                    ///< unused for a heightmap
+  std::optional<Heightmap> terrain;  ///< set for a heightmap
+  double terrain_base = 0.0;         ///< heightmaps: the resolved base
+  double terrain_top = 0.0;          ///< heightmaps: the highest depth
   bool alive = false;
   Eigen::AlignedBox3d bounds;  ///< inflated by the vehicle radius
   std::vector<V2> ring;        ///< polygons: cleaned counter-clockwise vertices
@@ -443,7 +634,7 @@ struct Entry {
 
 constexpr std::uint32_t kind_shift = 30;
 constexpr std::uint32_t index_mask = (1u << kind_shift) - 1u;
-enum Kind : std::uint32_t { kind_circle = 0, kind_box = 1, kind_polygon = 2 /* 3: reserved */ };
+enum Kind : std::uint32_t { kind_circle = 0, kind_box = 1, kind_polygon = 2, kind_terrain = 3 };
 
 /// The compiled obstacle set of dimension D plus its uniform grid.
 template <int D>
@@ -463,10 +654,25 @@ struct Scene {
     V<D> lo, hi;  ///< inflated AABB
   };
 
+  /// A heightmap: heights[first + i * cols + j] at (x0 + j cell, y0 + i cell).
+  struct Terrain {
+    double x0, y0, cell, base;
+    std::uint32_t rows, cols, first;
+  };
+  /// One heightmap cell (i, j): the column between the base and its two triangles.
+  struct TerrainCell {
+    std::uint32_t terrain, i, j;
+    std::uint32_t outer;  ///< footprint sides on this cell: 1 y-min, 2 x-max, 4 y-max, 8 x-min
+    V<D> lo, hi;          ///< inflated AABB
+  };
+
   std::vector<Circle> circles;
   std::vector<Rect> boxes;
   std::vector<Poly> polys;
   std::vector<V2> verts;
+  std::vector<Terrain> terrains;
+  std::vector<TerrainCell> terrain_cells;
+  std::vector<double> heights;
   double r = 0.0;
   double r2 = 0.0;
 
@@ -513,6 +719,9 @@ struct Scene {
         else
           return prism_point_within(&verts[g.first], g.count, g.z0, g.z1, p, r2);
       }
+      case kind_terrain:
+        if constexpr (D == 3) return terrain_segment_hit(terrain_cells[k], p, p);
+        return true;
       default:
         return true;
     }
@@ -536,9 +745,47 @@ struct Scene {
         else
           return prism_segment_within(&verts[g.first], g.count, g.z0, g.z1, a, b, r, r2);
       }
+      case kind_terrain:
+        if constexpr (D == 3) return terrain_segment_hit(terrain_cells[k], a, b);
+        return true;
       default:
         return true;
     }
+  }
+
+  /// Is the segment a-b (a point when a == b) within r of heightmap cell `c`'s
+  /// column (see the file comment)? Exact.
+  [[nodiscard]] bool terrain_segment_hit(const TerrainCell& c, const V3& a, const V3& b) const {
+    for (int i = 0; i < 3; ++i)
+      if (std::max(a[i], b[i]) < c.lo[i] || std::min(a[i], b[i]) > c.hi[i]) return false;
+    const Terrain& t = terrains[c.terrain];
+    const double* h = &heights[t.first + c.i * t.cols + c.j];
+    const double x0 = t.x0 + static_cast<double>(c.j) * t.cell;
+    const double y0 = t.y0 + static_cast<double>(c.i) * t.cell;
+    const double x1 = t.x0 + static_cast<double>(c.j + 1) * t.cell;
+    const double y1 = t.y0 + static_cast<double>(c.i + 1) * t.cell;
+    const V3 p00(x0, y0, h[0]);
+    const V3 p10(x1, y0, h[1]);
+    const V3 p01(x0, y1, h[t.cols]);
+    const V3 p11(x1, y1, h[t.cols + 1]);
+    if (segment_column_hit(a, b, p00, p10, p11, t.base) || segment_column_hit(a, b, p00, p11, p01, t.base)) return true;
+    if (r2 <= 0.0) return false;
+    if (segment_triangle_within(a, b, p00, p10, p11, r2) || segment_triangle_within(a, b, p00, p11, p01, r2))
+      return true;
+    // Bottom square at the base (a flat box) and the footprint's outer skirts.
+    const V3 bottom(0.5 * (x0 + x1), 0.5 * (y0 + y1), t.base);
+    const V3 half(0.5 * (x1 - x0), 0.5 * (y1 - y0), 0.0);
+    if (segment_aabb_within<3>(V3(a - bottom), V3(b - bottom), half, r2)) return true;
+    auto skirt = [&](const V3& e0, const V3& e1) {
+      const V3 f0(e0.x(), e0.y(), t.base);
+      const V3 f1(e1.x(), e1.y(), t.base);
+      return segment_triangle_within(a, b, e0, e1, f1, r2) || segment_triangle_within(a, b, e0, f1, f0, r2);
+    };
+    if ((c.outer & 1u) && skirt(p00, p10)) return true;
+    if ((c.outer & 2u) && skirt(p10, p11)) return true;
+    if ((c.outer & 4u) && skirt(p11, p01)) return true;
+    if ((c.outer & 8u) && skirt(p01, p00)) return true;
+    return false;
   }
 
   [[nodiscard]] std::size_t cell_index(const std::array<int, D>& c) const {
@@ -618,6 +865,43 @@ struct Scene {
     return true;
   }
 
+  /// One grid item per heightmap cell, AABB = cell square x [base, highest corner].
+  void add_terrain(std::vector<std::pair<std::uint32_t, Eigen::AlignedBox<double, D>>>& aabbs, const Heightmap& hm,
+                   double base) {
+    Terrain t{hm.origin.x(),
+              hm.origin.y(),
+              hm.cell,
+              base,
+              static_cast<std::uint32_t>(hm.depths.size()),
+              static_cast<std::uint32_t>(hm.depths[0].size()),
+              static_cast<std::uint32_t>(heights.size())};
+    for (const auto& row : hm.depths) heights.insert(heights.end(), row.begin(), row.end());
+    const auto ti = static_cast<std::uint32_t>(terrains.size());
+    terrains.push_back(t);
+    for (std::uint32_t i = 0; i + 1 < t.rows; ++i) {
+      for (std::uint32_t j = 0; j + 1 < t.cols; ++j) {
+        const double* h = &heights[t.first + i * t.cols + j];
+        const double top = std::max({h[0], h[1], h[t.cols], h[t.cols + 1]});
+        V<D> lo_ = V<D>::Zero();
+        V<D> hi_ = V<D>::Zero();
+        lo_[0] = t.x0 + static_cast<double>(j) * t.cell;
+        lo_[1] = t.y0 + static_cast<double>(i) * t.cell;
+        hi_[0] = t.x0 + static_cast<double>(j + 1) * t.cell;
+        hi_[1] = t.y0 + static_cast<double>(i + 1) * t.cell;
+        lo_[D - 1] = base;
+        hi_[D - 1] = top;
+        std::uint32_t outer = 0;
+        if (i == 0) outer |= 1u;
+        if (j + 2 == t.cols) outer |= 2u;
+        if (i + 2 == t.rows) outer |= 4u;
+        if (j == 0) outer |= 8u;
+        const auto idx = static_cast<std::uint32_t>(terrain_cells.size());
+        add_item_aabb(aabbs, (kind_terrain << kind_shift) | idx, lo_, hi_);
+        terrain_cells.push_back({ti, i, j, outer, aabbs.back().second.min(), aabbs.back().second.max()});
+      }
+    }
+  }
+
   void add_item_aabb(std::vector<std::pair<std::uint32_t, Eigen::AlignedBox<double, D>>>& out, std::uint32_t item,
                      V<D> lo_, V<D> hi_) const {
     for (int i = 0; i < D; ++i) {
@@ -633,6 +917,9 @@ struct Scene {
     boxes.clear();
     polys.clear();
     verts.clear();
+    terrains.clear();
+    terrain_cells.clear();
+    heights.clear();
     start.clear();
     mid.clear();
     items.clear();
@@ -641,6 +928,10 @@ struct Scene {
     std::vector<std::pair<std::uint32_t, Eigen::AlignedBox<double, D>>> aabbs;
     for (const Entry& e : entries) {
       if (!e.alive) continue;
+      if (e.terrain) {
+        if constexpr (D == 3) add_terrain(aabbs, *e.terrain, e.terrain_base);
+        continue;
+      }
       std::visit(overloaded{
                      [&](const Sphere& s) {
                        const V<D> c = s.center.template head<D>();
@@ -794,6 +1085,15 @@ struct World::Impl {
     }
   }
 
+  std::size_t add_entry(Entry&& e) {
+    for (const auto& obj : e.fcl_objects) manager.registerObject(obj.get());
+    e.alive = true;
+    entries.push_back(std::move(e));
+    ++live;
+    dirty.store(true, std::memory_order_release);
+    return entries.size() - 1;
+  }
+
   [[nodiscard]] const Entry& entry(std::size_t id) const {
     if (id >= entries.size() || !entries[id].alive)
       throw std::out_of_range("sbmpc::collision::World: no obstacle with id " + std::to_string(id));
@@ -826,7 +1126,27 @@ struct World::Impl {
     }
     s.hit = false;
     manager.collide(query, &s, &fcl_stop_at_first_contact);
-    return !s.hit;
+    if (s.hit) return false;
+    // A query touching no mesh triangle may lie wholly inside a terrain solid.
+    for (const Entry& e : entries) {
+      if (!e.alive || !e.terrain) continue;
+      const Heightmap& t = *e.terrain;
+      const double x1 = t.origin.x() + static_cast<double>(t.depths[0].size() - 1) * t.cell;
+      const double y1 = t.origin.y() + static_cast<double>(t.depths.size() - 1) * t.cell;
+      if (!(a.x() >= t.origin.x() && a.x() <= x1 && a.y() >= t.origin.y() && a.y() <= y1 && a.z() >= e.terrain_base &&
+            a.z() <= e.terrain_top))
+        continue;
+      const double up = e.terrain_top + 1.0 - a.z();
+      s.probe->radius = thin_radius;
+      s.probe->lz = up;
+      s.probe->computeLocalAABB();
+      s.probe_obj.setTransform(Eigen::Matrix3d::Identity(), V3(a.x(), a.y(), a.z() + 0.5 * up));
+      s.probe_obj.computeAABB();
+      s.result.clear();
+      fcl::collide(&s.probe_obj, e.fcl_objects.front().get(), s.request, s.result);
+      if (s.result.isCollision()) return false;
+    }
+    return true;
   }
 
   std::vector<std::unique_ptr<FclObject>> make_fcl(const Entry& e) const {
@@ -916,12 +1236,25 @@ std::size_t World::add(const Obstacle& obstacle) {
     e.bounds.max().z() = zinf;
   }
   e.fcl_objects = m.make_fcl(e);
-  e.alive = true;
-  for (const auto& obj : e.fcl_objects) m.manager.registerObject(obj.get());
-  m.entries.push_back(std::move(e));
-  ++m.live;
-  m.dirty.store(true, std::memory_order_release);
-  return m.entries.size() - 1;
+  return m.add_entry(std::move(e));
+}
+
+std::size_t World::add(const Heightmap& terrain) {
+  Impl& m = *impl_;
+  require(m.dim == 3, "a heightmap needs a 3D world");
+  const TerrainShape g = check_heightmap(terrain);
+  Entry e;
+  e.terrain = terrain;
+  e.terrain_base = terrain.base.value_or(g.z_min - 1.0);
+  e.terrain_top = g.z_max;
+  const double r = m.r;
+  const V3 lo(terrain.origin.x() - r, terrain.origin.y() - r, e.terrain_base - r);
+  const V3 hi(terrain.origin.x() + static_cast<double>(g.cols - 1) * terrain.cell + r,
+              terrain.origin.y() + static_cast<double>(g.rows - 1) * terrain.cell + r, g.z_max + r);
+  e.bounds = Eigen::AlignedBox3d(lo, hi);
+  e.fcl_objects.push_back(
+      make_fcl_object(make_terrain_mesh(terrain, e.terrain_base), Eigen::Matrix3d::Identity(), V3::Zero()));
+  return m.add_entry(std::move(e));
 }
 
 void World::remove(std::size_t id) {
@@ -931,6 +1264,7 @@ void World::remove(std::size_t id) {
   for (const auto& obj : e.fcl_objects) m.manager.unregisterObject(obj.get());
   e.fcl_objects.clear();
   e.ring.clear();
+  e.terrain.reset();
   e.alive = false;
   --m.live;
   m.dirty.store(true, std::memory_order_release);
@@ -938,7 +1272,44 @@ void World::remove(std::size_t id) {
 
 std::size_t World::size() const { return impl_->live; }
 bool World::contains(std::size_t id) const { return id < impl_->entries.size() && impl_->entries[id].alive; }
-const Obstacle& World::obstacle(std::size_t id) const { return impl_->entry(id).shape; }
+const Obstacle& World::obstacle(std::size_t id) const {
+  const Entry& e = impl_->entry(id);
+  if (e.terrain)
+    throw std::invalid_argument("sbmpc::collision::World::obstacle: id " + std::to_string(id) +
+                                " is a Heightmap (use heightmap())");
+  return e.shape;
+}
+const Heightmap* World::heightmap(std::size_t id) const {
+  const Entry& e = impl_->entry(id);
+  return e.terrain ? &*e.terrain : nullptr;
+}
+
+double Heightmap::height(double x, double y) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (depths.size() < 2 || depths[0].size() < 2 || !(cell > 0.0)) return nan;
+  const std::size_t rows = depths.size();
+  const std::size_t cols = depths[0].size();
+  const double fx = (x - origin.x()) / cell;
+  const double fy = (y - origin.y()) / cell;
+  if (!(fx >= 0.0 && fx <= static_cast<double>(cols - 1) && fy >= 0.0 && fy <= static_cast<double>(rows - 1)))
+    return nan;
+  const std::size_t j = std::min(static_cast<std::size_t>(fx), cols - 2);
+  const std::size_t i = std::min(static_cast<std::size_t>(fy), rows - 2);
+  if (depths[i].size() != cols || depths[i + 1].size() != cols) return nan;
+  const double u = fx - static_cast<double>(j);
+  const double v = fy - static_cast<double>(i);
+  const double h00 = depths[i][j], h10 = depths[i][j + 1], h01 = depths[i + 1][j], h11 = depths[i + 1][j + 1];
+  if (u >= v) return h00 + u * (h10 - h00) + v * (h11 - h10);  // triangle (i,j) (i,j+1) (i+1,j+1)
+  return h00 + u * (h11 - h01) + v * (h01 - h00);              // triangle (i,j) (i+1,j+1) (i+1,j)
+}
+
+double Heightmap::resolved_base() const {
+  if (base) return *base;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& row : depths)
+    for (const double z : row) lowest = std::min(lowest, z);
+  return std::isfinite(lowest) ? lowest - 1.0 : std::numeric_limits<double>::quiet_NaN();
+}
 Eigen::AlignedBox3d World::bounds(std::size_t id) const { return impl_->entry(id).bounds; }
 int World::dimension() const { return impl_->dim; }
 double World::vehicle_radius() const { return impl_->r; }

@@ -210,8 +210,10 @@ RegistryEntry compiled(std::string_view name, const PlannerDefaults& d) {
 std::vector<RegistryEntry> build_registry() {
   // Table 4.2 (2-D runs): B = 10, grid 0.1, T = 0.1 s, control period 1 s, f = 0.8 g + h.
   constexpr PlannerDefaults table_4_2{10, 0.1, 0.1, 1.0, 0.8, 1.0};
-  // Sec. 4.2 (3-D kinematic runs): B = 25, grid 0.1, T = 0.1 s, period 1 s, f = g + h.
-  constexpr PlannerDefaults kinematic_3d{25, 0.1, 0.1, 1.0, 1.0, 1.0};
+  // Sec. 4.2 (3-D kinematic runs): B = 25, grid 0.1, T = 0.1 s, period 1 s; the text gives no
+  // weights, so Table 4.2's f = 0.8 g + h (100 % on sec. 4.2.4 vs 25x the expansions with
+  // g + h, see docs/kinematic3d.md).
+  constexpr PlannerDefaults kinematic_3d{25, 0.1, 0.1, 1.0, 0.8, 1.0};
   // Table 4.7 (NPS AUV II): B = 20, grid 0.5, T = 0.5 s, period 10 s, f = g + 1.2 h.
   constexpr PlannerDefaults table_4_7{20, 0.5, 0.5, 10.0, 1.0, 1.2};
   return {

@@ -23,15 +23,25 @@
 /// This header does not include FCL (pimpl); the templated core can use a
 /// World through the CollisionChecker concept without seeing FCL.
 ///
-/// Extending the obstacle set (e.g. a `Heightmap` terrain mesh): add the
-/// aggregate below and to the `Obstacle` variant, then in world.cpp give it
-/// a bounding box, an exact (or conservative) narrow-phase routine with its
-/// own kind tag in the grid, and an FCL geometry (a BVHModel for a mesh).
-/// No World member signature changes.
+/// Seafloor terrain (`Heightmap`, 3D worlds only): a grid of depths turned
+/// into a triangle mesh, the solid below it counting as inside. Fast path:
+/// one grid item per heightmap cell, exact segment-vs-column test (see
+/// world.cpp); reference path: an fcl::BVHModel<OBBRSS> of the closed
+/// boundary mesh plus an FCL probe for queries wholly inside the solid.
+/// Heightmap is added through its own add() overload and read back with
+/// heightmap(); it is not (yet) an alternative of `Obstacle`, so code that
+/// visits Obstacle keeps compiling.
+///
+/// Extending the obstacle set further: add the aggregate below and to the
+/// `Obstacle` variant, then in world.cpp give it a bounding box, an exact
+/// (or conservative) narrow-phase routine with its own kind tag in the
+/// grid, and an FCL geometry (a BVHModel for a mesh). No World member
+/// signature changes.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <sbmpc/collision/concepts.hpp>
 #include <sbmpc/core/types.hpp>
 #include <type_traits>
@@ -65,6 +75,34 @@ struct Polygon {
 
 /// Any obstacle. New alternatives may be appended in later versions.
 using Obstacle = std::variant<Sphere, Box, Polygon>;
+
+/// Seafloor terrain from a grid of depths (3D worlds only).
+///
+/// `depths[i][j]` is the height z of the terrain surface at
+/// (x, y) = (origin.x() + j * cell, origin.y() + i * cell): row i runs along x
+/// at y = origin.y() + i * cell (rows >= 2, all of the same length cols >= 2).
+/// Each grid cell is split into two triangles along its diagonal from
+/// (i, j) to (i + 1, j + 1), giving a continuous piecewise-linear surface
+/// z = h(x, y) over the footprint [x0, x0 + (cols-1) cell] x [y0, y0 + (rows-1) cell].
+///
+/// The obstacle is the solid between the flat bottom `base` and the surface:
+/// a point is inside when its (x, y) lies in the footprint and
+/// base <= z <= h(x, y) ("below the terrain surface is inside"); outside
+/// the footprint there is nothing. The default base is 1 m below the lowest
+/// depth; choose one below anything the vehicle can reach (e.g. the
+/// state bounds' z minimum) so nothing passes underneath.
+struct Heightmap {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< (x, y) of depths[0][0]
+  double cell = 1.0;                                 ///< grid spacing in x and y [m], > 0
+  std::vector<std::vector<double>> depths;           ///< rows (along y) of heights z [m]
+  std::optional<double> base;                        ///< bottom of the solid (default: min depth - 1 m)
+
+  /// The surface height h(x, y) on the triangulated surface, or NaN outside
+  /// the footprint (and for an ill-formed grid).
+  [[nodiscard]] double height(double x, double y) const;
+  /// base, or its default.
+  [[nodiscard]] double resolved_base() const;
+};
 
 namespace detail {
 template <class D>
@@ -110,6 +148,11 @@ class World {
   ///         polygon with < 3 vertices, zero area or self-intersections, or
   ///         (3D world) z_min > z_max.
   std::size_t add(const Obstacle& obstacle);
+  /// Adds a terrain obstacle and returns its id (shared id space with the
+  /// other obstacles). \throws std::invalid_argument in a 2D world, for
+  /// fewer than 2 x 2 depths, ragged rows, a non-finite or non-positive
+  /// cell, non-finite origin, depths or base, or a base above the lowest depth.
+  std::size_t add(const Heightmap& terrain);
   /// Removes obstacle `id`. \throws std::out_of_range if there is none.
   void remove(std::size_t id);
   /// Number of obstacles currently in the world.
@@ -117,8 +160,12 @@ class World {
   /// True if `id` names an obstacle currently in the world.
   [[nodiscard]] bool contains(std::size_t id) const;
   /// The obstacle `id` as it was added (the reference is valid until the
-  /// next add() or remove()). \throws std::out_of_range.
+  /// next add() or remove()). \throws std::out_of_range, or
+  /// std::invalid_argument if `id` is a Heightmap (see heightmap()).
   [[nodiscard]] const Obstacle& obstacle(std::size_t id) const;
+  /// The terrain `id` as it was added, or nullptr if `id` is another kind of
+  /// obstacle (valid until the next add() or remove()). \throws std::out_of_range.
+  [[nodiscard]] const Heightmap* heightmap(std::size_t id) const;
   /// Axis-aligned bounds of obstacle `id`, inflated by the vehicle radius.
   /// In a 2D world the z extent is (-inf, +inf). \throws std::out_of_range.
   [[nodiscard]] Eigen::AlignedBox3d bounds(std::size_t id) const;

@@ -1,0 +1,144 @@
+// 3-D kinematic planning benchmarks (section 4.2 of Caldwell 2011):
+//  - BM_PlanSec424: the 100 public 4.2.4 scenario files with their own settings
+//    (B = 25, grid 0.1 m, f = 0.8 g + h), a fresh planner each as the CLI does:
+//    median / mean / p90 / worst plan time, success, expansions per second.
+//    Target: median under 20 ms (dissertation: 0.15 s median, 0.43 s mean).
+//  - BM_PlanSec424_GPlusH: the same with f = g + h (slow: about a minute per
+//    iteration; skip with --benchmark_filter=-GPlusH).
+//  - BM_PlanNamed: steep hill (spheres / terrain) and local minima, warm workspace.
+//  - BM_PlanCliffCoarse: the cliff as 39 spheres / one box / one polygon / terrain
+//    at grid 0.5 m (the 0.1 m runs take 0.4-0.8 M expansions: examples/03).
+//  - BM_SegmentCliff: one 0.2 m swept-segment query near the cliff for each
+//    representation (the dissertation blamed the 39 spheres for its 117 s).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "../examples/03_sec_4_2_scenarios.hpp"
+
+namespace {
+
+using namespace sbmpc_examples::sec42;
+
+struct Loaded {
+  Case c;
+  std::unique_ptr<World> world;
+};
+
+const std::vector<Loaded>& sec424() {
+  static const std::vector<Loaded> cases = [] {
+    std::vector<Loaded> out;
+    for (const auto& f : sec424_files()) {
+      Loaded l{load_case(f), nullptr};
+      l.world = std::make_unique<World>(make_world(l.c));
+      out.push_back(std::move(l));
+    }
+    return out;
+  }();
+  return cases;
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+void plan_family(benchmark::State& state, double g_weight) {
+  const auto& cases = sec424();
+  const Model model;
+  std::vector<std::vector<double>> times(cases.size());
+  std::size_t expansions = 0, successes = 0;
+  double total_time = 0.0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      sbmpc::Settings<6> s = cases[i].c.settings;
+      if (g_weight > 0) s.g_weight = g_weight;
+      Planner planner(model, *cases[i].world, s);
+      const Plan plan = planner.plan(cases[i].c.problem);
+      benchmark::DoNotOptimize(plan.cost);
+      times[i].push_back(plan.planning_time_s);
+      total_time += plan.planning_time_s;
+      expansions += plan.expansions;
+      successes += plan.status == sbmpc::PlanStatus::success;
+    }
+  }
+  std::vector<double> per_case;  // each scenario's median over iterations
+  for (auto& t : times) per_case.push_back(percentile(t, 0.5));
+  state.counters["median_ms"] = 1e3 * percentile(per_case, 0.5);
+  state.counters["mean_ms"] =
+      1e3 * std::accumulate(per_case.begin(), per_case.end(), 0.0) / static_cast<double>(per_case.size());
+  state.counters["p90_ms"] = 1e3 * percentile(per_case, 0.9);
+  state.counters["max_ms"] = 1e3 * percentile(per_case, 1.0);
+  state.counters["success_pct"] =
+      100.0 * static_cast<double>(successes) / static_cast<double>(cases.size() * state.iterations());
+  state.counters["expansions_per_s"] = static_cast<double>(expansions) / total_time;
+}
+
+void BM_PlanSec424(benchmark::State& state) { plan_family(state, -1.0); }
+BENCHMARK(BM_PlanSec424)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+
+void BM_PlanSec424_GPlusH(benchmark::State& state) { plan_family(state, 1.0); }
+BENCHMARK(BM_PlanSec424_GPlusH)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void plan_warm(benchmark::State& state, Case c, double grid) {
+  const Model model;
+  if (grid > 0) c.settings.grid_resolution = model.grid_resolution(grid);
+  c.settings.max_expansions = 200000;
+  const World world = make_world(c);
+  Planner planner(model, world, c.settings);
+  std::size_t expansions = 0, successes = 0;
+  for (auto _ : state) {
+    const Plan plan = planner.plan(c.problem);
+    expansions += plan.expansions;
+    successes += plan.status == sbmpc::PlanStatus::success;
+    benchmark::DoNotOptimize(plan.cost);
+  }
+  state.counters["expansions"] = static_cast<double>(expansions) / static_cast<double>(state.iterations());
+  state.counters["expansions_per_s"] = benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+  state.counters["success_pct"] = 100.0 * static_cast<double>(successes) / static_cast<double>(state.iterations());
+}
+
+void BM_PlanNamed(benchmark::State& state) {
+  const Case cases[] = {steep_hill(), steep_hill_terrain(), local_minima()};
+  const Case& c = cases[state.range(0)];
+  state.SetLabel(c.name);
+  plan_warm(state, c, -1.0);
+}
+BENCHMARK(BM_PlanNamed)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_PlanCliffCoarse(benchmark::State& state) {
+  const Case cases[] = {cliff(), cliff_box(), cliff_polygon(), cliff_terrain()};
+  const Case& c = cases[state.range(0)];
+  state.SetLabel(c.name + " grid 0.5");
+  plan_warm(state, c, 0.5);
+}
+BENCHMARK(BM_PlanCliffCoarse)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_SegmentCliff(benchmark::State& state) {
+  const Case cases[] = {cliff(), cliff_box(), cliff_polygon(), cliff_terrain()};
+  const Case& c = cases[state.range(0)];
+  state.SetLabel(c.name);
+  const World world = make_world(c);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(8.0, 22.0), y(-5.0, 30.0), z(-20.0, -2.0), d(-0.1, 0.1);
+  std::vector<std::pair<Vec<3>, Vec<3>>> segs(4096);
+  for (auto& [a, b] : segs) {
+    a = Vec<3>(x(rng), y(rng), z(rng));
+    b = a + Vec<3>(2 * d(rng), 2 * d(rng), d(rng));
+  }
+  (void)world.point_free(segs[0].first);  // builds the grid
+  std::size_t k = 0, free_count = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = segs[k++ & 4095u];
+    free_count += world.segment_free(a, b) ? 1 : 0;
+  }
+  benchmark::DoNotOptimize(free_count);
+  state.counters["free_pct"] = 100.0 * static_cast<double>(free_count) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_SegmentCliff)->DenseRange(0, 3);
+
+}  // namespace

@@ -90,3 +90,29 @@ TEST_CASE("sbmpc plan on public Table 4.3 and 4.4 scenarios re-verifies", "[cli]
     for (const char* id : {"000", "017", "042", "063", "099"})
       verify_2d(fs::path(SBMPC_DATA_DIR) / "scenarios" / family / (std::string(id) + ".json"), work);
 }
+
+// The 3-D and dynamic-model families through the command line: `sbmpc plan`, then
+// `sbmpc simulate` of the result must replay it exactly with no violation.
+TEST_CASE("sbmpc plan on public sec. 4.2.4 and 4.3.1 scenarios replays through sbmpc simulate", "[cli][replay]") {
+  const fs::path work = fs::temp_directory_path() / "sbmpc-cli-replay-3d";
+  fs::create_directories(work);
+  for (const char* family : {"sec-4.2.4", "sec-4.3.1-decoupled", "sec-4.3.1-full"})
+    for (const char* id : {"000", "001", "002"}) {
+      const fs::path scenario = fs::path(SBMPC_DATA_DIR) / "scenarios" / family / (std::string(id) + ".json");
+      INFO(scenario.string());
+      const fs::path result_file = work / (std::string(family) + "-" + id + ".result.json");
+      const fs::path sim_file = work / (std::string(family) + "-" + id + ".sim.json");
+      REQUIRE(run(std::string(SBMPC_CLI) + " -q plan '" + scenario.string() + "' -o '" + result_file.string() + "'") ==
+              0);
+      REQUIRE(run(std::string(SBMPC_CLI) + " -q simulate '" + scenario.string() + "' --controls '" +
+                  result_file.string() + "' -o '" + sim_file.string() + "'") == 0);
+      const auto result = read_json(result_file);
+      const auto sim = read_json(sim_file);
+      CHECK(result["status"] == "success");
+      CHECK(sim["violation"].is_null());
+      CHECK(sim["goal_reached"] == true);
+      REQUIRE(sim["trajectory"].size() == result["trajectory"].size());
+      for (std::size_t i = 0; i < sim["trajectory"].size(); ++i)
+        REQUIRE(sim["trajectory"][i]["state"] == result["trajectory"][i]["state"]);  // bit-exact replay
+    }
+}

@@ -1,7 +1,7 @@
 #pragma once
 // Shared by the planning benchmarks: the per-family timing report.
 #include <benchmark/benchmark.h>
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 
 #include <algorithm>
 #include <cstddef>

@@ -80,7 +80,7 @@ bool write_scenario_file(const Case& c, const std::filesystem::path& dir) {
   sc.obstacles = c.obstacles;
   sbmpc::io::PlannerOptions& p = sc.planner;
   p.branching = c.settings.branching;
-  p.grid_resolution = Eigen::VectorXd::Constant(1, c.settings.grid_resolution[0]);
+  p.grid_resolution = Eigen::VectorXd::Constant(1, (*c.settings.grid_resolution)[0]);
   p.integration_step = c.settings.integration_step;
   p.control_period = c.settings.control_period;
   p.g_weight = c.settings.g_weight;
@@ -132,7 +132,7 @@ bool run_named(const Options& o, Case c) {
   std::snprintf(exp_rate, sizeof exp_rate, "%.0f k/s",
                 1e-3 * static_cast<double>(plan.expansions) / std::max(plan.planning_time_s, 1e-9));
   std::printf("%-54s %3d %5.2f  %-13s %9s %9zu %9s %8.2f m  %-9s %s\n", c.title.c_str(), c.settings.branching,
-              c.settings.grid_resolution[0], std::string(sbmpc::to_string(plan.status)).c_str(),
+              (*c.settings.grid_resolution)[0], std::string(sbmpc::to_string(plan.status)).c_str(),
               ms_or_s(plan.planning_time_s).c_str(), plan.expansions, exp_rate, ok ? plan.path_length : 0.0,
               ok ? (why.empty() ? "yes" : "NO") : "-", c.paper.c_str());
   if (!why.empty()) std::printf("    verification failed: %s\n", why.c_str());
@@ -185,7 +185,7 @@ bool run_multiple(const Options& o) {
   std::printf(
       "\n4.2.4 multiple obstacles: %d public scenarios (tests/data/scenarios/sec-4.2.4), B = %d, grid %.2f m, "
       "f = %.2f g + %.2f h\n",
-      n, first.settings.branching, first.settings.grid_resolution[0],
+      n, first.settings.branching, (*first.settings.grid_resolution)[0],
       o.g_weight >= 0 ? o.g_weight : first.settings.g_weight, first.settings.h_weight);
   std::printf("%-28s %14s %20s\n", "", "sbmpc (here)", "SBMPC (sec. 4.2.4)");
   std::printf("%-28s %13.0f%% %20s\n", "success rate", 100.0 * successes / std::max(n, 1), "100%");

@@ -20,7 +20,7 @@
 #include <optional>
 #include <ostream>
 #include <sbmpc/collision/world.hpp>
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 #include <sbmpc/core/verify.hpp>
 #include <string>
 #include <string_view>

@@ -1,7 +1,7 @@
 #pragma once
 // Brute-force circles (P = 2) / spheres (P = 3): an independent CollisionChecker
 // for the search tests, checking every ball with closed-form distances.
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 
 #include <algorithm>
 #include <vector>

@@ -147,10 +147,9 @@ void check_plan_executable(const M& model, const W& world, const sbmpc::Plan<M::
 template <class Planner, class M>
 void check_one_node_per_cell(const Planner& p, const M& /*model*/) {
   for (std::size_t i = 0; i < p.node_count(); ++i) {
-    const auto cell = p.grid().cell_of(p.node_state(i));
-    REQUIRE(p.grid().find(cell) == i + 1);  // node i (index i+1 inside the planner) owns its cell
+    REQUIRE(p.node_at(p.node_state(i)) == i);  // node i owns its cell
   }
-  REQUIRE(p.grid().size() == p.node_count());
+  REQUIRE(p.cell_count() == p.node_count());
 }
 
 }  // namespace

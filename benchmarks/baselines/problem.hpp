@@ -8,7 +8,7 @@
 /// integration SBMPC uses and decides success the same way for all of them.
 /// Not part of the library: benchmark code only.
 #include <sbmpc/collision/world.hpp>
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
 

@@ -1,5 +1,7 @@
 #pragma once
-/// \file Umbrella header: the SBMPO core, the shipped models and the collision world.
+/// \file Umbrella header, layer by layer: the base vocabulary and concepts,
+/// the sampler, the SBMPO search, the shipped models and the collision world.
+#include <sbmpc/base/base.hpp>
+#include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/models/models.hpp>
-#include <sbmpc/collision/world.hpp>

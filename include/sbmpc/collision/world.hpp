@@ -44,8 +44,8 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
-#include <sbmpc/collision/concepts.hpp>
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/collision.hpp>
+#include <sbmpc/base/types.hpp>
 #include <type_traits>
 #include <variant>
 #include <vector>

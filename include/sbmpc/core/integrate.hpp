@@ -2,7 +2,7 @@
 /// \file
 /// One integration step (forward Euler as in the dissertation, or RK4) and
 /// open-loop simulation of a piecewise-constant control sequence.
-#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/base/model.hpp>
 
 #include <cmath>
 #include <vector>

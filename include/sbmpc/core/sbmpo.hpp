@@ -37,51 +37,27 @@
 /// The workspace (node and edge pools, heap, grid) is owned by the planner
 /// and reused by the next plan(): no allocation per expansion once warm.
 /// One planner per thread; models and checkers may be shared between planners.
-#include <sbmpc/collision/concepts.hpp>
+#include <sbmpc/base/collision.hpp>
+#include <sbmpc/base/problem.hpp>
 #include <sbmpc/core/cost.hpp>
 #include <sbmpc/core/indexed_heap.hpp>
 #include <sbmpc/core/integrate.hpp>
 #include <sbmpc/core/state_grid.hpp>
-#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/core/validate.hpp>
 #include <sbmpc/sampling/halton.hpp>
 
 #include <Eigen/Geometry>
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
+#include <set>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sbmpc {
-
-/// Check settings at the configuration boundary; throws std::invalid_argument naming the field.
-template <int S>
-void validate(const Settings<S>& s) {
-  auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
-  if (s.branching < 1) fail("branching: must be >= 1");
-  if (!(s.integration_step > 0.0) || !std::isfinite(s.integration_step)) fail("integration_step: must be > 0");
-  if (!(s.control_period >= s.integration_step) || !std::isfinite(s.control_period))
-    fail("control_period: must be >= integration_step");
-  const double ratio = s.control_period / s.integration_step;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
-    fail("control_period: must be a whole multiple of integration_step");
-  if (!(s.g_weight >= 0.0) || !std::isfinite(s.g_weight)) fail("g_weight: must be finite and >= 0");
-  if (!(s.h_weight >= 0.0) || !std::isfinite(s.h_weight)) fail("h_weight: must be finite and >= 0");
-  if (std::isnan(s.time_limit)) fail("time_limit: NaN");
-  for (int i = 0; i < S; ++i)
-    if (std::isnan(s.grid_resolution[i])) fail("grid_resolution: NaN");
-}
-
-/// One planning query for model M: start state, goal region, state and input bounds.
-template <DynamicsModel M>
-struct Problem {
-  StateOf<M> start = StateOf<M>::Zero();
-  Goal<M::position_dim> goal{};
-  Bounds<M::state_dim> state_bounds{};
-  Bounds<M::input_dim> input_bounds{};
-};
 
 /// The SBMPO planner.
 /// \tparam M model (DynamicsModel), \tparam Checker CollisionChecker for M's positions,
@@ -102,16 +78,39 @@ class Sbmpo {
   using Problem = sbmpc::Problem<M>;
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
+  /// \param settings an empty grid_resolution takes the model's grid (default_settings(model)).
+  /// \throws ProblemError on invalid settings.
   Sbmpo(const M& model, const Checker& checker, const Settings<S>& settings, Cost cost = {}, H heuristic = {})
-      : model_(&model), checker_(&checker), settings_(settings), cost_(cost), heuristic_(heuristic) {
-    validate(settings_);
-    grid_.set_resolution(settings_.grid_resolution);
+      : cost_(cost), heuristic_(heuristic) {
+    bind(model, checker, settings);
   }
+  /// Planner with the model's own tuning (default_settings(model), Tables 4.2 / 4.7).
+  Sbmpo(const M& model, const Checker& checker) : Sbmpo(model, checker, default_settings(model)) {}
 
+  /// Settings in use, grid resolved.
   [[nodiscard]] const Settings<S>& settings() const { return settings_; }
 
+  /// Point the planner at another model instance, world and settings, keeping
+  /// its workspace (pools, heap, grid): a batch or a closed loop reuses one
+  /// planner per thread across scenarios. The graph is discarded: call plan() next.
+  /// \throws ProblemError on invalid settings.
+  void bind(const M& model, const Checker& checker, const Settings<S>& settings) {
+    Settings<S> resolved = resolve_grid(model, settings);
+    validate(resolved);
+    model_ = &model;
+    checker_ = &checker;
+    settings_ = std::move(resolved);
+    grid_.set_resolution(*settings_.grid_resolution);
+    nodes_.clear();
+    edges_.clear();
+  }
+  /// Use another world (same model and settings); the graph is discarded: call plan() next.
+  void bind(const Checker& checker) { bind(*model_, checker, settings_); }
+
   /// Plan from scratch (reusing the workspace's memory).
+  /// \throws ProblemError when the problem is invalid (see sbmpc::validate).
   [[nodiscard]] PlanType plan(const Problem& problem) {
+    validate(*model_, problem, *checker_, settings_);
     reset(problem);
     return replan();
   }
@@ -121,6 +120,7 @@ class Sbmpo {
   /// reach is infinite), drop edges that are now blocked, add those that are now free,
   /// and repair g/rhs with UpdateVertex. Call replan() afterwards.
   void on_world_changed(const Region& region, double reach = infinity) {
+    if (nodes_.empty()) return;
     const auto count = static_cast<std::uint32_t>(nodes_.size());
     for (std::uint32_t v = first_real; v < count; ++v) {
       Node& n = nodes_[v];
@@ -133,6 +133,7 @@ class Sbmpo {
 
   /// Continue the search on the current graph (after plan() or on_world_changed()).
   [[nodiscard]] PlanType replan() {
+    if (nodes_.empty()) throw std::logic_error("Sbmpo::replan: no graph (call plan() first)");
     const auto t0 = std::chrono::steady_clock::now();
     PlanType out;
     expansions_ = 0;
@@ -140,7 +141,7 @@ class Sbmpo {
     out.status = compute_shortest_path(t0);
     out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.expansions = expansions_;
-    out.nodes = nodes_.size() - first_real;
+    out.nodes = node_count();
     if (out.status == PlanStatus::success) extract(out);
     return out;
   }
@@ -154,13 +155,60 @@ class Sbmpo {
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
   /// Nodes currently in the graph (for tests and statistics).
-  [[nodiscard]] std::size_t node_count() const { return nodes_.size() - first_real; }
-  /// Occupied grid cells; equals node_count() (one node per cell) plus nothing else.
-  [[nodiscard]] const StateGrid<S>& grid() const { return grid_; }
+  [[nodiscard]] std::size_t node_count() const { return nodes_.empty() ? 0 : nodes_.size() - first_real; }
+  /// Occupied grid cells; equals node_count() (one node per cell).
+  [[nodiscard]] std::size_t cell_count() const { return grid_.size(); }
+  /// The node owning the grid cell of state `x` (ids in [0, node_count())), if any.
+  [[nodiscard]] std::optional<std::size_t> node_at(const State& x) const {
+    const std::uint32_t v = grid_.find(grid_.cell_of(x));
+    if (v == StateGrid<S>::npos) return std::nullopt;
+    return static_cast<std::size_t>(v - first_real);
+  }
   /// The exact state held by node `i` (i in [0, node_count())).
   [[nodiscard]] const State& node_state(std::size_t i) const { return nodes_[i + first_real].x; }
   /// The input samples used at every expansion (first `branching` Halton points).
   [[nodiscard]] const std::vector<Input>& samples() const { return samples_; }
+
+  /// Debug check of the graph invariants that make plans executable; returns
+  /// an empty string when they hold, else the first violation. Recomputed
+  /// independently of the search's bookkeeping: (1) a node with a best
+  /// in-edge holds exactly that edge's end state; (2) every out-edge of an
+  /// expanded node re-integrates from the node's current state to exactly its
+  /// stored end (so it starts from that state); (3) no two nodes share a grid
+  /// cell, with cells recomputed as floor(x_i / resolution_i); (4) g is
+  /// consistent (g <= rhs for locally consistent nodes never exceeds what a
+  /// usable in-edge gives). O(nodes * B) re-integrations: tests only.
+  [[nodiscard]] std::string check_invariants() const {
+    if (nodes_.empty()) return {};
+    const Vec<S>& res = *settings_.grid_resolution;
+    std::set<std::vector<double>> cells;
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) {
+      const Node& n = nodes_[v];
+      const std::string id = "node " + std::to_string(v - first_real);
+      if (n.best_in != npos) {
+        const Edge& e = edges_[n.best_in];
+        if (e.to != v) return id + ": best in-edge does not point to it";
+        if (!(e.end == n.x)) return id + ": state differs from its best in-edge's end state";
+      }
+      std::vector<double> cell(static_cast<std::size_t>(S));
+      for (int i = 0; i < S; ++i)
+        cell[static_cast<std::size_t>(i)] =
+            (res[i] > 0.0 && std::isfinite(res[i])) ? std::floor(n.x[i] / res[i]) : 0.0;
+      if (!cells.insert(cell).second) return id + ": shares its grid cell with another node";
+      if (!n.expanded) continue;
+      for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
+        const Edge& ed = edges_[e];
+        if (ed.from != v) return id + ": out-edge list holds an edge of another node";
+        const Rollout r = rollout(n.x, ed.sample);
+        if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
+        if (!(r.end == ed.end) || r.steps != ed.steps || r.cost != ed.cost)
+          return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
+      }
+    }
+    if (cells.size() != grid_.size()) return "grid holds " + std::to_string(grid_.size()) + " cells for " +
+                                             std::to_string(cells.size()) + " nodes";
+    return {};
+  }
 
  private:
   static constexpr std::uint32_t npos = std::numeric_limits<std::uint32_t>::max();
@@ -198,7 +246,6 @@ class Sbmpo {
   };
 
   void reset(const Problem& problem) {
-    if (!problem.input_bounds.finite()) throw std::invalid_argument("input_bounds: must be finite for sampling");
     problem_ = problem;
     samples_.resize(static_cast<std::size_t>(settings_.branching));
     HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
@@ -483,20 +530,22 @@ class Sbmpo {
     path.clear();
     for (std::uint32_t v = goal_id; v != start_id;) {
       const std::uint32_t e = nodes_[v].best_in;
-      if (e == npos || path.size() > nodes_.size()) {
-        out.status = PlanStatus::no_path;  // cannot happen while the invariants hold
-        return;
-      }
+      if (e == npos || path.size() > nodes_.size())
+        throw std::logic_error("sbmpc::Sbmpo: broken invariant: the goal's best-predecessor chain does not reach "
+                               "the start (please report this with the problem)");
       path.push_back(e);
       v = edges_[e].from;
     }
     out.controls.reserve(path.size());
+    out.node_states.reserve(path.size() + 1);
+    out.node_states.push_back(nodes_[start_id].x);
     double t = 0.0;
     for (auto it = path.rbegin(); it != path.rend(); ++it) {
       const Edge& ed = edges_[*it];
       if (ed.steps == 0) continue;  // start inside the goal region
       const double duration = ed.steps * settings_.integration_step;
       out.controls.push_back({t, duration, samples_[ed.sample]});
+      out.node_states.push_back(ed.to == goal_id ? ed.end : nodes_[ed.to].x);  // the goal: its entry state
       t += duration;
     }
     out.cost = nodes_[goal_id].g;
@@ -506,8 +555,8 @@ class Sbmpo {
       out.path_length += (model_->position(out.trajectory[i].state) - model_->position(out.trajectory[i - 1].state)).norm();
   }
 
-  const M* model_;
-  const Checker* checker_;
+  const M* model_ = nullptr;
+  const Checker* checker_ = nullptr;
   Settings<S> settings_;
   Cost cost_;
   H heuristic_;

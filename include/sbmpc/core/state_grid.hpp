@@ -3,7 +3,7 @@
 /// The implicit state grid (sec. 3.3.1.2): states are quantized per
 /// coordinate, and only occupied cells are stored, in an open-addressing
 /// hash table from cell to node index. At most one node per cell.
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 
 #include <algorithm>
 #include <array>

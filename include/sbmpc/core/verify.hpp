@@ -4,7 +4,7 @@
 /// stated integrator and check what a plan promises (bit-exact trajectory,
 /// inputs and states in bounds, model guard, swept segments collision-free,
 /// final position in the goal region).
-#include <sbmpc/collision/concepts.hpp>
+#include <sbmpc/base/collision.hpp>
 #include <sbmpc/core/integrate.hpp>
 #include <sbmpc/core/sbmpo.hpp>
 

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <string>
 #include <string_view>

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <sbmpc/collision/world.hpp>
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 #include <span>
 #include <stdexcept>
 #include <string>

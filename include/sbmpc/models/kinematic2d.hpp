@@ -3,13 +3,15 @@
 /// Reduced 2-D kinematic AUV model, eq. 4.1:
 ///   x' = u cos(psi),  y' = u sin(psi),  psi' = r.
 /// State [x y psi], input [u r]. Default bounds from section 4.1.1.
-#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/base/model.hpp>
 
 #include <numbers>
+#include <string_view>
 
 namespace sbmpc::models {
 
 struct Kinematic2D {
+  static constexpr std::string_view name = "kinematic2d";
   static constexpr int state_dim = 3;
   static constexpr int input_dim = 2;
   static constexpr int position_dim = 2;
@@ -25,6 +27,18 @@ struct Kinematic2D {
   /// so one node per position cell whatever the heading.
   [[nodiscard]] State grid_resolution(double position_resolution) const {
     return State(position_resolution, position_resolution, 0.0);
+  }
+
+  /// Table 4.2: B = 10, grid 0.1 m (x, y), T = 0.1 s, control period 1 s, f = 0.8 g + h.
+  [[nodiscard]] Settings<3> default_settings() const {
+    Settings<3> s;
+    s.branching = 10;
+    s.grid_resolution = grid_resolution(0.1);
+    s.integration_step = 0.1;
+    s.control_period = 1.0;
+    s.g_weight = 0.8;
+    s.h_weight = 1.0;
+    return s;
   }
 
   /// x, y in [-5, 30] m, psi in [-2 pi, 2 pi] (the public Table 4.3 scenarios' choice).

@@ -24,16 +24,18 @@
 /// whether world z points up or down. Table 4.5 has z in [-20, 0] m (depth
 /// below the surface is negative), so read z as "up": at zero angles w > 0
 /// increases z, and theta > 0 gives z' = -u sin(theta) (nose down).
-#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/base/model.hpp>
 
 #include <Eigen/Core>
 
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 namespace sbmpc::models {
 
 struct Kinematic3D {
+  static constexpr std::string_view name = "kinematic3d";
   static constexpr int state_dim = 6;
   static constexpr int input_dim = 6;
   static constexpr int position_dim = 3;
@@ -104,6 +106,20 @@ struct Kinematic3D {
     State g = State::Zero();
     g.head<3>().setConstant(position_resolution);
     return g;
+  }
+
+  /// Sec. 4.2: B = 25, grid 0.1 m (position), T = 0.1 s, control period 1 s. The
+  /// text gives no weights, so Table 4.2's f = 0.8 g + h (100 % on sec. 4.2.4 vs
+  /// 25x the expansions with g + h, see docs/kinematic3d.md).
+  [[nodiscard]] Settings<6> default_settings() const {
+    Settings<6> s;
+    s.branching = 25;
+    s.grid_resolution = grid_resolution(0.1);
+    s.integration_step = 0.1;
+    s.control_period = 1.0;
+    s.g_weight = 0.8;
+    s.h_weight = 1.0;
+    return s;
   }
 
   /// Table 4.5: x, y in [-5, 30] m, z in [-20, 0] m, phi, theta in [-15, 15] deg,

@@ -23,7 +23,7 @@
 /// (and that would act if the controls were replayed on the full model, as in
 /// Fig. 4.15b). Pinning them leaves the sampled delta_r, delta_s, n values as
 /// they are (each Halton coordinate has its own base).
-#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/base/model.hpp>
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
 
@@ -33,6 +33,7 @@ namespace sbmpc::models {
 
 class NpsAuv2Decoupled : public NpsAuv2Common {
  public:
+  static constexpr std::string_view name = "nps_auv2_decoupled";
   static constexpr int state_dim = 12;
   static constexpr int input_dim = 5;
   static constexpr int position_dim = 3;

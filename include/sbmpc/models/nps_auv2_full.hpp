@@ -54,7 +54,7 @@
 ///    input of the model a range and the text names no subset). The bow planes
 ///    enter eqs. 2.21-2.26 only through delta_bp + delta_bs (K_delta_b/2 = 0),
 ///    so sampling both spreads their sum over [-44, 44] deg.
-#include <sbmpc/models/concepts.hpp>
+#include <sbmpc/base/model.hpp>
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
 
 #include <Eigen/LU>
@@ -62,6 +62,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 namespace sbmpc::models {
 
@@ -116,12 +117,25 @@ class NpsAuv2Common {
     return g;
   }
 
+  /// Table 4.7: B = 20, grid 0.5 m (position), T = 0.5 s, control period 10 s, f = g + 1.2 h.
+  [[nodiscard]] Settings<12> default_settings() const {
+    Settings<12> s;
+    s.branching = 20;
+    s.grid_resolution = grid_resolution(0.5);
+    s.integration_step = 0.5;
+    s.control_period = 10.0;
+    s.g_weight = 1.0;
+    s.h_weight = 1.2;
+    return s;
+  }
+
  private:
   NpsInputSampling sampling_;
 };
 
 class NpsAuv2Full : public NpsAuv2Common {
  public:
+  static constexpr std::string_view name = "nps_auv2_full";
   static constexpr int state_dim = 12;
   static constexpr int input_dim = 5;
   static constexpr int position_dim = 3;

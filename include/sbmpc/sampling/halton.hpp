@@ -4,7 +4,7 @@
 /// sample index in the i-th prime base for input dimension i. Deterministic
 /// and incremental: the first n points of a longer run are the n points of a
 /// shorter one, so samples can be added while keeping the set uniform.
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 
 #include <array>
 #include <cstdint>

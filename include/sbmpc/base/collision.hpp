@@ -8,7 +8,7 @@
 ///    sphere swept along the straight segment a -> b (two consecutive
 ///    integration states) touches no obstacle.
 /// Queries must be const and safe to call concurrently from several planners.
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 
 #include <concepts>
 

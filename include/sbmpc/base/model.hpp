@@ -19,10 +19,13 @@
 ///    its bounds (min == max), so controls keep the model's full input vector;
 ///  - `Vec<state_dim> grid_resolution(double position_resolution) const;` the
 ///    model's implicit-grid cell sizes when the user gives one number (the
-///    dissertation's "grid 0.1 m"): which coordinates are gridded and how.
+///    dissertation's "grid 0.1 m"): which coordinates are gridded and how;
+///  - `Settings<state_dim> default_settings() const;` the model's planner tuning
+///    (Table 4.2 for the kinematic models, Table 4.7 for NPS AUV II), grid included;
+///  - `static constexpr std::string_view name;` the model's name in scenario files.
 /// Models are immutable during planning and must be safe to call from
 /// several threads when several planners share one model.
-#include <sbmpc/core/types.hpp>
+#include <sbmpc/base/types.hpp>
 
 #include <concepts>
 
@@ -86,6 +89,30 @@ template <DynamicsModel M>
 [[nodiscard]] StateOf<M> default_grid_resolution(const M& model, double r) {
   if constexpr (GridAwareModel<M>) return model.grid_resolution(r);
   else return StateOf<M>::Constant(r);
+}
+
+/// A model that carries its own planner tuning (Tables 4.2 / 4.7).
+template <class M>
+concept TunedModel = DynamicsModel<M> && requires(const M& m) {
+  { m.default_settings() } -> std::convertible_to<Settings<M::state_dim>>;
+};
+
+/// The planner settings to use with `model` when the caller gives none: the
+/// model's own tuning when it has one, else Table 4.2 with the model's grid for
+/// 0.1 m. The grid resolution is always filled in.
+template <DynamicsModel M>
+[[nodiscard]] Settings<M::state_dim> default_settings(const M& model) {
+  Settings<M::state_dim> s;
+  if constexpr (TunedModel<M>) s = model.default_settings();
+  if (!s.grid_resolution) s.grid_resolution = default_grid_resolution(model, 0.1);
+  return s;
+}
+
+/// `settings` with an empty grid_resolution replaced by the model's default grid.
+template <DynamicsModel M>
+[[nodiscard]] Settings<M::state_dim> resolve_grid(const M& model, Settings<M::state_dim> settings) {
+  if (!settings.grid_resolution) settings.grid_resolution = default_settings(model).grid_resolution;
+  return settings;
 }
 
 }  // namespace sbmpc

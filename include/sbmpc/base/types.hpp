@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -57,14 +58,17 @@ enum class PlanStatus : std::uint8_t {
   return "unknown";
 }
 
-/// SBMPO tuning parameters. Defaults are Table 4.2 (2D kinematic runs).
+/// SBMPO tuning parameters. Defaults are Table 4.2 (2D kinematic runs); a
+/// model's own tuning is `default_settings(model)` (sbmpc/base/model.hpp).
 /// \tparam StateDim dimension of the model state (for the per-coordinate grid).
 template <int StateDim>
 struct Settings {
   int branching = 10;               ///< B: Halton input samples per expansion (Alg. 3)
   /// Implicit state grid cell size per state coordinate (sec. 3.3.1.2);
   /// a value <= 0 or infinite excludes that coordinate from the grid.
-  Vec<StateDim> grid_resolution = Vec<StateDim>::Constant(0.1);
+  /// Empty (the default): the model's grid, `default_settings(model).grid_resolution`
+  /// (e.g. 0.1 m in position only for the kinematic models), filled in by the planner.
+  std::optional<Vec<StateDim>> grid_resolution;
   Integrator integrator = Integrator::euler;
   double integration_step = 0.1;    ///< model step inside an edge [s]
   double control_period = 1.0;      ///< duration of one edge (control update) [s]
@@ -116,6 +120,11 @@ struct Plan {
   std::size_t nodes = 0;             ///< nodes created in the graph
   std::vector<ControlSegment<InputDim>> controls;
   std::vector<TrajectoryPoint<StateDim>> trajectory;
+  /// The exact states the search stored at the nodes of the path, start first
+  /// (one per control boundary, the goal's entry state last): what the search
+  /// integrated and collision-checked. Replaying `controls` must reach each of
+  /// them bit for bit at the control boundaries (tests/test_replay_exact.cpp).
+  std::vector<Vec<StateDim>> node_states;
 };
 
 }  // namespace sbmpc

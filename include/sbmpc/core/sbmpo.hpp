@@ -275,9 +275,17 @@ class Sbmpo {
     update_vertex(start_id);
   }
 
+  /// Priority of eq. 3.7, f = g_weight * min(g, rhs) + h_weight * h, for a
+  /// locally overconsistent node (g > rhs). An underconsistent node (g < rhs,
+  /// only after a world change) uses min(g_weight, h_weight) for h, as AD*
+  /// does (Likhachev et al. 2005): with a weighted heuristic its key would
+  /// otherwise exceed the goal's while it still lies on the goal's
+  /// best-predecessor chain, the search would stop with that chain broken.
+  /// With g_weight >= h_weight (plain LPA*) both keys are eq. 3.7.
   [[nodiscard]] Key key(const Node& n) const {
     const double m = std::min(n.g, n.rhs);
-    return {settings_.g_weight * m + settings_.h_weight * n.h, m};  // eq. 3.7
+    const double hw = n.g < n.rhs ? std::min(settings_.g_weight, settings_.h_weight) : settings_.h_weight;
+    return {settings_.g_weight * m + hw * n.h, m};
   }
 
   // --- Algorithm 2 -----------------------------------------------------------

@@ -28,16 +28,21 @@ class StateGrid {
     for (int i = 0; i < N; ++i) {
       const double r = resolution[i];
       if (std::isnan(r)) throw std::invalid_argument("grid_resolution: NaN");
-      inv_res_[i] = (r > 0.0 && std::isfinite(r)) ? 1.0 / r : 0.0;
+      gridded_[i] = r > 0.0 && std::isfinite(r);
+      res_[i] = gridded_[i] ? r : 1.0;
     }
   }
 
-  /// The cell of a state: floor(x_i / resolution_i), 0 for excluded coordinates.
+  /// The cell of a state: floor(x_i / resolution_i) (a true division, so the
+  /// cell is exactly the one the definition gives, also at cell boundaries),
+  /// 0 for excluded coordinates. sbmpc::validate keeps indices below 1e9 over
+  /// the state bounds; the clamp only guards unbounded coordinates.
   [[nodiscard]] Cell cell_of(const Vec<N>& x) const {
     Cell c{};
     constexpr double lim = 2.0e9;
     for (int i = 0; i < N; ++i) {
-      const double q = std::floor(x[i] * inv_res_[i]);
+      if (!gridded_[i]) continue;
+      const double q = std::floor(x[i] / res_[i]);
       c[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::clamp(q, -lim, lim));
     }
     return c;
@@ -116,7 +121,8 @@ class StateGrid {
       if (s.node != npos) find_or_insert(s.cell, s.node);
   }
 
-  Vec<N> inv_res_ = Vec<N>::Zero();
+  Vec<N> res_ = Vec<N>::Ones();
+  std::array<bool, N> gridded_{};
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;

@@ -1,4 +1,4 @@
-// sbmpc: command-line planner (see shared/scenario-format.md, "Command line").
+// sbmpc: command-line planner (see docs/scenario-format.md, "Command line").
 //
 //   sbmpc plan SCENARIO.json [-o RESULT.json]
 //   sbmpc batch FILES... --out DIR [--jobs N]
@@ -25,7 +25,9 @@
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <sbmpc/io/result.hpp>
+#include <type_traits>
 #include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <set>
@@ -77,11 +79,9 @@ std::string describe(const io::Result& r) {
 // plan
 // ---------------------------------------------------------------------------
 int cmd_plan(const std::string& scenario_path, const std::string& out, bool quiet) {
-  io::Scenario scenario;
   io::Result result;
   try {
-    scenario = io::load_scenario(scenario_path);
-    result = io::plan_scenario(scenario);
+    result = io::plan_scenario(io::load_scenario(scenario_path));
   } catch (const io::ScenarioError& e) {
     print_error(scenario_path, e.what());
     return exit_bad_input;
@@ -101,23 +101,24 @@ int cmd_plan(const std::string& scenario_path, const std::string& out, bool quie
 // ---------------------------------------------------------------------------
 int cmd_simulate(const std::string& scenario_path, const std::string& controls_path, const std::string& out,
                  bool quiet) {
-  io::Scenario scenario;
+  std::optional<io::Scenario> scenario;
   try {
-    scenario = io::load_scenario(scenario_path);
+    scenario.emplace(io::load_scenario(scenario_path));
   } catch (const io::ScenarioError& e) {
     print_error(scenario_path, e.what());
     return exit_bad_input;
   }
   io::ControlSequence controls;
   try {
-    controls = io::load_controls(controls_path, scenario.model_info().input_dim);
+    const int input_dim = scenario->visit([](const auto& s) { return std::decay_t<decltype(s)>::Model::input_dim; });
+    controls = io::load_controls(controls_path, input_dim);
   } catch (const io::ScenarioError& e) {
     print_error(controls_path, e.what());
     return exit_bad_input;
   }
   io::Result result;
   try {
-    result = io::simulate_scenario(scenario, controls);
+    result = io::simulate_scenario(*scenario, controls);
   } catch (const io::ScenarioError& e) {
     print_error(scenario_path, e.what());
     return exit_bad_input;
@@ -229,12 +230,12 @@ class Progress {
   std::chrono::steady_clock::time_point last_line_;
 };
 
-Outcome run_one(const std::string& file, const fs::path& out, Progress& progress) {
+/// Plan one file with the thread's planner (its workspace is reused across files).
+Outcome run_one(const std::string& file, const fs::path& out, Progress& progress, io::ScenarioPlanner& planner) {
   Outcome o;
   io::Result result;
   try {
-    const io::Scenario scenario = io::load_scenario(file);
-    result = io::plan_scenario(scenario);
+    result = planner.plan(io::load_scenario(file));
   } catch (const io::ScenarioError& e) {
     progress.message("sbmpc: " + file + ": " + e.what());
     o.kind = Outcome::Kind::rejected;
@@ -284,10 +285,11 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out_dir,
     pool.reserve(n_threads);
     for (unsigned t = 0; t < n_threads; ++t) {
       pool.emplace_back([&] {
+        io::ScenarioPlanner planner;
         for (std::size_t i = next.fetch_add(1); i < files.size(); i = next.fetch_add(1)) {
           Outcome o;
           try {
-            o = run_one(files[i], outputs[i], progress);
+            o = run_one(files[i], outputs[i], progress, planner);
           } catch (...) {  // run_one catches std::exception; anything else still must not kill the batch
             o.kind = Outcome::Kind::failed;
           }

@@ -160,8 +160,12 @@ Result parse_result(std::string_view text) {
   }
   r.scenario = detail::get_string(required(doc, "", "scenario"), "scenario");
   r.model = detail::get_string(required(doc, "", "model"), "model");
-  const ModelInfo* m = find_model(r.model);
-  if (m == nullptr) fail("model", "unknown model '" + r.model + "'");
+  int input_dim = 0, state_dim = 0;
+  if (!with_model(r.model, [&](auto m) {
+        input_dim = decltype(m)::type::input_dim;
+        state_dim = decltype(m)::type::state_dim;
+      }))
+    fail("model", "unknown model '" + r.model + "'");
   const std::string status = detail::get_string(required(doc, "", "status"), "status");
   const auto st = parse_result_status(status);
   if (!st) fail("status", "unknown status '" + status + "'");
@@ -174,7 +178,7 @@ Result parse_result(std::string_view text) {
   constexpr long long big = std::numeric_limits<long long>::max();
   r.expansions = static_cast<std::size_t>(detail::get_integer(required(doc, "", "expansions"), "expansions", 0, big));
   r.nodes = static_cast<std::size_t>(detail::get_integer(required(doc, "", "nodes"), "nodes", 0, big));
-  r.controls = parse_control_array(doc, m->input_dim, r.integration_step);
+  r.controls = parse_control_array(doc, input_dim, r.integration_step);
   const json& tr = required(doc, "", "trajectory");
   if (!tr.is_array()) fail("trajectory", "expected an array, got " + detail::type_word(tr));
   r.trajectory.reserve(tr.size());
@@ -183,7 +187,7 @@ Result parse_result(std::string_view text) {
     detail::require_object(tr[i], path);
     StateRecord p;
     p.t = detail::get_number(required(tr[i], path, "t"), member_path(path, "t"));
-    p.state = detail::get_vector(required(tr[i], path, "state"), member_path(path, "state"), m->state_dim);
+    p.state = detail::get_vector(required(tr[i], path, "state"), member_path(path, "state"), state_dim);
     r.trajectory.push_back(std::move(p));
   }
   if (r.status == ResultStatus::simulated) {

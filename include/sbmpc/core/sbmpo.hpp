@@ -151,6 +151,7 @@ class Sbmpo {
     std::size_t generations = 0;    ///< Generate Neighbors calls (first and repeated expansions)
     std::size_t state_changes = 0;  ///< nodes that took a new state from a new best predecessor
     std::size_t edges_removed = 0;  ///< out-edges dropped because their source's state changed
+    std::size_t dormant_woken = 0;  ///< dormant in-edges made usable again when their target was invalidated
   };
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
@@ -175,9 +176,9 @@ class Sbmpo {
   /// in-edge holds exactly that edge's end state; (2) every out-edge of an
   /// expanded node re-integrates from the node's current state to exactly its
   /// stored end (so it starts from that state); (3) no two nodes share a grid
-  /// cell, with cells recomputed as floor(x_i / resolution_i); (4) g is
-  /// consistent (g <= rhs for locally consistent nodes never exceeds what a
-  /// usable in-edge gives). O(nodes * B) re-integrations: tests only.
+  /// cell, with cells recomputed from the states as floor(x_i * (1 / r_i)) (the
+  /// grid's definition, see StateGrid::cell_of) and counted in a std::set
+  /// against the grid's own table. O(nodes * B) re-integrations: tests only.
   [[nodiscard]] std::string check_invariants() const {
     if (nodes_.empty()) return {};
     const Vec<S>& res = *settings_.grid_resolution;
@@ -193,7 +194,7 @@ class Sbmpo {
       std::vector<double> cell(static_cast<std::size_t>(S));
       for (int i = 0; i < S; ++i)
         cell[static_cast<std::size_t>(i)] =
-            (res[i] > 0.0 && std::isfinite(res[i])) ? std::floor(n.x[i] / res[i]) : 0.0;
+            (res[i] > 0.0 && std::isfinite(res[i])) ? std::floor(n.x[i] * (1.0 / res[i])) : 0.0;
       if (!cells.insert(cell).second) return id + ": shares its grid cell with another node";
       if (!n.expanded) continue;
       for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
@@ -389,7 +390,10 @@ class Sbmpo {
       n.expanded = false;
       n.g = infinity;
       n.best_in = npos;
-      for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) edges_[e].usable = true;
+      for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
+        if (!edges_[e].usable) ++stats_.dormant_woken;
+        edges_[e].usable = true;
+      }
       update_vertex(v);
     }
   }

@@ -28,21 +28,20 @@ class StateGrid {
     for (int i = 0; i < N; ++i) {
       const double r = resolution[i];
       if (std::isnan(r)) throw std::invalid_argument("grid_resolution: NaN");
-      gridded_[i] = r > 0.0 && std::isfinite(r);
-      res_[i] = gridded_[i] ? r : 1.0;
+      inv_res_[i] = (r > 0.0 && std::isfinite(r)) ? 1.0 / r : 0.0;
     }
   }
 
-  /// The cell of a state: floor(x_i / resolution_i) (a true division, so the
-  /// cell is exactly the one the definition gives, also at cell boundaries),
-  /// 0 for excluded coordinates. sbmpc::validate keeps indices below 1e9 over
-  /// the state bounds; the clamp only guards unbounded coordinates.
+  /// The cell of a state: floor(x_i * (1 / resolution_i)) with the reciprocal
+  /// rounded once (this is the cell's definition: it can differ from
+  /// floor(x_i / resolution_i) by one cell within an ulp of a boundary), 0 for
+  /// excluded coordinates. sbmpc::validate keeps indices below 1e9 over the
+  /// state bounds; the clamp only guards unbounded coordinates.
   [[nodiscard]] Cell cell_of(const Vec<N>& x) const {
     Cell c{};
     constexpr double lim = 2.0e9;
     for (int i = 0; i < N; ++i) {
-      if (!gridded_[i]) continue;
-      const double q = std::floor(x[i] / res_[i]);
+      const double q = std::floor(x[i] * inv_res_[i]);
       c[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::clamp(q, -lim, lim));
     }
     return c;
@@ -121,8 +120,7 @@ class StateGrid {
       if (s.node != npos) find_or_insert(s.cell, s.node);
   }
 
-  Vec<N> res_ = Vec<N>::Ones();
-  std::array<bool, N> gridded_{};
+  Vec<N> inv_res_ = Vec<N>::Zero();
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;

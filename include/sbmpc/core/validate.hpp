@@ -87,21 +87,19 @@ void validate(const Settings<S>& s) {
   }
 }
 
-/// Check a planning problem for `model` with `checker` and `settings` (grid
-/// resolved or not). Rejects: a non-finite start, or one outside the state
-/// bounds, failing the model's guard or in collision; a goal region that is
-/// not finite or lies wholly outside the state bounds' position box; state or
-/// input bounds with min > max, non-finite input bounds (inputs are sampled
-/// from the box); a grid so fine that cell indices would overflow over the
-/// bounds; B > 1 samples that would all be equal (every sampled range empty).
-/// \throws ProblemError naming the field.
+/// Check a problem for `model` with `checker` and `settings` (grid resolved or
+/// not), everything but the input sampling: the settings; state bounds with
+/// min > max; a grid so fine that cell indices would overflow over the
+/// bounds; a non-finite start, or one outside the state bounds, failing the
+/// model's guard or in collision; a goal region that is not finite or lies
+/// wholly outside the state bounds' position box. (What an open-loop replay
+/// of the problem needs.) \throws ProblemError naming the field.
 template <DynamicsModel M, class Checker>
   requires CollisionChecker<Checker, M::position_dim>
-void validate(const M& model, const Problem<M>& problem, const Checker& checker, const Settings<M::state_dim>& settings) {
+void validate_problem(const M& model, const Problem<M>& problem, const Checker& checker, const Settings<M::state_dim>& settings) {
   using detail::at;
   using detail::num;
   constexpr int S = M::state_dim;
-  constexpr int I = M::input_dim;
   constexpr int P = M::position_dim;
   validate(settings);
   const auto& sb = problem.state_bounds;
@@ -109,24 +107,6 @@ void validate(const M& model, const Problem<M>& problem, const Checker& checker,
     if (!(sb.min[i] <= sb.max[i]))
       throw ProblemError(at("state_bounds.min", i), "greater than state_bounds.max[" + std::to_string(i) + "] (" +
                                                         num(sb.min[i]) + " > " + num(sb.max[i]) + ")");
-  const auto& ib = problem.input_bounds;
-  for (int i = 0; i < I; ++i) {
-    if (!std::isfinite(ib.min[i]))
-      throw ProblemError(at("input_bounds.min", i), "must be finite for planning (inputs are sampled from the box)");
-    if (!std::isfinite(ib.max[i]))
-      throw ProblemError(at("input_bounds.max", i), "must be finite for planning (inputs are sampled from the box)");
-    if (!(ib.min[i] <= ib.max[i]))
-      throw ProblemError(at("input_bounds.min", i), "greater than input_bounds.max[" + std::to_string(i) + "] (" +
-                                                        num(ib.min[i]) + " > " + num(ib.max[i]) + ")");
-  }
-  if (settings.branching > 1) {
-    const Bounds<I> sampled = sampling_bounds(model, ib);
-    bool spread = false;
-    for (int i = 0; i < I; ++i) spread = spread || sampled.max[i] > sampled.min[i];
-    if (!spread)
-      throw ProblemError("branching", "every sampled input range is empty, so the " + std::to_string(settings.branching) +
-                                          " samples would all be equal (give input_bounds with min < max, or B = 1)");
-  }
   const Vec<S> grid = resolve_grid(model, settings).grid_resolution.value();
   for (int i = 0; i < S; ++i) {
     if (!(grid[i] > 0.0) || !std::isfinite(grid[i])) continue;
@@ -166,6 +146,43 @@ void validate(const M& model, const Problem<M>& problem, const Checker& checker,
                                             " m from their position box, radius " + num(goal.radius) + ")");
   if (!checker.point_free(model.position(x)))
     throw ProblemError("start.state", "the start position is in collision with an obstacle");
+}
+
+/// Check what sampling the inputs needs: finite input bounds with min <= max
+/// (inputs are sampled from the box), and B > 1 samples that are not all
+/// equal (some sampled range non-empty). \throws ProblemError naming the field.
+template <DynamicsModel M>
+void validate_sampling(const M& model, const Problem<M>& problem, const Settings<M::state_dim>& settings) {
+  using detail::at;
+  using detail::num;
+  constexpr int I = M::input_dim;
+  const auto& ib = problem.input_bounds;
+  for (int i = 0; i < I; ++i) {
+    if (!std::isfinite(ib.min[i]))
+      throw ProblemError(at("input_bounds.min", i), "must be finite for planning (inputs are sampled from the box)");
+    if (!std::isfinite(ib.max[i]))
+      throw ProblemError(at("input_bounds.max", i), "must be finite for planning (inputs are sampled from the box)");
+    if (!(ib.min[i] <= ib.max[i]))
+      throw ProblemError(at("input_bounds.min", i), "greater than input_bounds.max[" + std::to_string(i) + "] (" +
+                                                        num(ib.min[i]) + " > " + num(ib.max[i]) + ")");
+  }
+  if (settings.branching > 1) {
+    const Bounds<I> sampled = sampling_bounds(model, ib);
+    bool spread = false;
+    for (int i = 0; i < I; ++i) spread = spread || sampled.max[i] > sampled.min[i];
+    if (!spread)
+      throw ProblemError("branching", "every sampled input range is empty, so the " + std::to_string(settings.branching) +
+                                          " samples would all be equal (give input_bounds with min < max, or B = 1)");
+  }
+}
+
+/// Everything the planner needs: validate_problem() and validate_sampling().
+/// Sbmpo::plan() runs it. \throws ProblemError naming the field.
+template <DynamicsModel M, class Checker>
+  requires CollisionChecker<Checker, M::position_dim>
+void validate(const M& model, const Problem<M>& problem, const Checker& checker, const Settings<M::state_dim>& settings) {
+  validate_problem(model, problem, checker, settings);
+  validate_sampling(model, problem, settings);
 }
 
 }  // namespace sbmpc

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Result files (`sbmpc-result/1`, see shared/scenario-format.md) and control
+/// Result files (`sbmpc-result/1`, docs/scenario-format.md) and control
 /// sequence files (any JSON with `controls`, `integrator`, `integration_step`,
 /// e.g. a result), with run-time dimensions. Numbers are written with full
 /// double precision (shortest round-trip form), so replaying `controls`
@@ -136,7 +136,7 @@ template <int InputDim>
   out.reserve(controls.size());
   double t = 0.0;
   for (const auto& c : controls) {
-    out.push_back({t, c.duration, to_vec<InputDim>(c.input)});
+    out.push_back({t, c.duration, Vec<InputDim>(c.input)});  // sizes checked by parse_controls
     t += c.duration;
   }
   return out;

@@ -1,23 +1,61 @@
 #pragma once
 /// \file
-/// Running a scenario: dispatch of the scenario's run-time model name to the
-/// templated planner `Sbmpo<Model, collision::World>` (planning) or to
-/// sbmpc::simulate (open-loop replay with constraint checking).
-/// Every call builds its own model, world and planner, so concurrent calls
-/// (one per thread) are safe.
+/// Running a parsed scenario: planning (Sbmpo<M, collision::World>) and
+/// open-loop replay with constraint checking, each a visit over the
+/// Scenario's typed alternative. A ScenarioPlanner keeps one planner (and
+/// its workspace) per model and rebinds it to each scenario's model, world
+/// and settings, so a batch thread plans file after file without rebuilding
+/// pools, heap or grid. One ScenarioPlanner per thread.
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/sbmpo.hpp>
 #include <sbmpc/io/result.hpp>
 #include <sbmpc/io/scenario.hpp>
-#include <string_view>
+
+#include <optional>
+#include <tuple>
 
 namespace sbmpc::io {
 
-/// True if `model` is compiled into this build (find_model() != nullptr).
-[[nodiscard]] bool model_available(std::string_view model);
+/// Plans scenarios with SBMPO, reusing one workspace per model.
+class ScenarioPlanner {
+ public:
+  /// Plan `scenario` (its own model, problem, settings and world). "No path"
+  /// and "limit reached" are outcomes in the Result's status.
+  /// \throws ScenarioError when the scenario cannot be planned (e.g. unbounded input_bounds).
+  [[nodiscard]] Result plan(const Scenario& scenario) {
+    return scenario.visit([this](const auto& s) { return plan_typed(s); });
+  }
 
-/// Plan the scenario with SBMPO (settings from `scenario.settings`).
-/// "No path" and "limit reached" are outcomes in the Result's status.
-/// \throws ScenarioError if the scenario cannot be planned (e.g. unbounded
-///         input_bounds, or a model that is not in this build).
+  /// Plan a typed scenario and return the core's Plan (node states included).
+  template <DynamicsModel M>
+  [[nodiscard]] Plan<M::state_dim, M::input_dim> plan_plan(const TypedScenario<M>& s) {
+    auto& slot = std::get<std::optional<Sbmpo<M, collision::World>>>(planners_);
+    if (slot) slot->bind(s.model, *s.world, s.settings);
+    else slot.emplace(s.model, *s.world, s.settings);
+    return slot->plan(s.problem);
+  }
+
+ private:
+  template <DynamicsModel M>
+  [[nodiscard]] Result plan_typed(const TypedScenario<M>& s) {
+    try {
+      return make_result(s.info.name, std::string(M::name), plan_plan(s), s.settings.integrator,
+                         s.settings.integration_step);
+    } catch (const ProblemError& e) {  // what planning needs beyond the parser's checks (input sampling)
+      throw ScenarioError(scenario_message(e));
+    }
+  }
+
+  template <class List>
+  struct Slots;
+  template <DynamicsModel... M>
+  struct Slots<models::ModelList<M...>> {
+    using type = std::tuple<std::optional<Sbmpo<M, collision::World>>...>;
+  };
+  typename Slots<models::ShippedModels>::type planners_;
+};
+
+/// Plan one scenario with a fresh ScenarioPlanner.
 [[nodiscard]] Result plan_scenario(const Scenario& scenario);
 
 /// Integrate `controls` open loop from the scenario's start through its model

@@ -1,21 +1,32 @@
 #pragma once
 /// \file
-/// Scenario files (`sbmpc-scenario/1`, see shared/scenario-format.md): the
-/// model registry (dimensions, default bounds and planner settings of every
-/// model the format names), the run-time sized Scenario, and loading /
-/// validating / writing it. Everything here is the configuration boundary:
-/// invalid input throws ScenarioError with a message that starts with the
-/// path of the offending field, e.g. `obstacles[3].radius: must be >= 0`.
-#include <Eigen/Core>
-#include <cstddef>
-#include <filesystem>
-#include <optional>
-#include <sbmpc/collision/world.hpp>
+/// Scenario files (`sbmpc-scenario/1`, docs/scenario-format.md) parsed once
+/// into typed values: a Scenario holds, for the model the file names, a
+/// TypedScenario<M> with the model (and its parameters), the Problem<M>, the
+/// Settings, and the collision world built once. Planning, simulating and
+/// writing are visits over it (sbmpc/io/run.hpp); nothing is converted back
+/// and forth. The models are the one list models::ShippedModels.
+///
+/// Everything here is the configuration boundary: invalid input throws
+/// ScenarioError whose message starts with the path of the offending field,
+/// e.g. `obstacles[3].radius: must be >= 0, got -1`. Checks of the problem
+/// itself (start in collision, goal outside the bounds, degenerate grid) are
+/// the library's (sbmpc::validate); the parser delegates to them.
+#include <sbmpc/base/problem.hpp>
 #include <sbmpc/base/types.hpp>
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/validate.hpp>
+#include <sbmpc/models/models.hpp>
+
+#include <filesystem>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace sbmpc::io {
@@ -27,103 +38,149 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Box bounds of run-time dimension; +-infinity means unbounded (JSON `null`).
-struct DynamicBounds {
-  Eigen::VectorXd min;
-  Eigen::VectorXd max;
-  /// True iff every coordinate of `x` lies in [min, max] (NaN fails).
-  [[nodiscard]] bool contains(const Eigen::VectorXd& x) const;
-};
-
-/// Planner settings with every value resolved (model defaults applied).
-/// The run-time counterpart of sbmpc::Settings; see to_settings().
-struct PlannerValues {
-  int branching = 10;
-  Eigen::VectorXd grid_resolution;  ///< one entry per state coordinate
-  Integrator integrator = Integrator::euler;
-  double integration_step = 0.1;
-  double control_period = 1.0;
-  double g_weight = 0.8;
-  double h_weight = 1.0;
-  std::size_t max_expansions = 200000;
-  double time_limit = 10.0;  ///< wall clock [s]; <= 0 disables it
-};
-
-/// The `planner` object as written: an empty optional means "not given".
-/// Values are validated (e.g. branching >= 1, steps > 0, control_period a
-/// whole multiple of integration_step, grid entries >= 0).
-struct PlannerOptions {
-  std::optional<int> branching;
-  /// As written: 1 entry (same for every coordinate) or state_dim entries.
-  std::optional<Eigen::VectorXd> grid_resolution;
-  std::optional<Integrator> integrator;
-  std::optional<double> integration_step;
-  std::optional<double> control_period;
-  std::optional<double> g_weight;
-  std::optional<double> h_weight;
-  std::optional<std::size_t> max_expansions;
-  std::optional<double> time_limit;
-};
-
-/// One row of the model registry: what the file formats need to know about a
-/// model compiled into this build. Rows are derived from the C++ model types
-/// (dimensions, position, default bounds, grid mapping) plus the dissertation's
-/// planner settings for the model; the table lives in src/io/run.cpp next to
-/// the dispatch, so adding a model is one line there.
-struct ModelInfo {
-  std::string_view name;  ///< the scenario's `model` string
-  int state_dim = 0;
-  int input_dim = 0;
-  int position_dim = 0;                ///< 2 or 3 (length of goal.position)
-  int position_index = 0;              ///< the position is state[i .. i + position_dim)
-  DynamicBounds default_state_bounds;  ///< the model's default_state_bounds() (Tables 4.5 / 4.6)
-  DynamicBounds default_input_bounds;  ///< the model's default_input_bounds() (Tables 4.5 / 4.6)
-  /// Table 4.2 (kinematic) / Table 4.7 (NPS AUV II); grid_resolution already mapped.
-  PlannerValues default_planner;
-  /// Per-coordinate grid for one number (sbmpc::default_grid_resolution: e.g.
-  /// kinematic2d grids x, y but not psi).
-  Eigen::VectorXd (*grid_resolution_for)(double resolution) = nullptr;
-};
-
-/// The models of this build, in the format document's order.
-[[nodiscard]] std::span<const ModelInfo> model_registry();
-
-/// The registry row for `name`, or nullptr when the model is not in this build.
-[[nodiscard]] const ModelInfo* find_model(std::string_view name);
-
-/// The model names of the scenario format (shared/scenario-format.md), whether
-/// or not compiled into this build.
-[[nodiscard]] std::span<const std::string_view> format_models();
-
-/// A parsed and validated scenario. Vectors have the model's dimensions.
-struct Scenario {
-  std::string name;               ///< `name`; load_scenario() defaults it to the file stem
-  std::string model;              ///< registry name, see find_model()
-  Eigen::VectorXd start;          ///< start.state (state_dim)
-  Eigen::VectorXd goal_position;  ///< goal.position (position_dim)
-  double goal_radius = 0.0;       ///< goal.radius
-  DynamicBounds state_bounds;     ///< resolved: given, else the model's default
-  DynamicBounds input_bounds;     ///< resolved: given, else the model's default
-  bool state_bounds_given = false;
-  bool input_bounds_given = false;
+/// The model-independent part of a scenario.
+struct ScenarioInfo {
+  std::string name;             ///< `name`; load_scenario() defaults it to the file stem
   double vehicle_radius = 0.0;  ///< vehicle.radius (default 0: a point)
-  /// In world coordinates. For 2-D models the z parts are unused: spheres and
-  /// boxes get z = 0 (box size z = 0), polygons z_range = (-inf, inf).
+  /// In world coordinates, in file order (world ids 0, 1, ...). For 2-D models
+  /// the z parts are unused: spheres and boxes get z = 0 (box size z = 0),
+  /// polygons z_range = (-inf, inf).
   std::vector<collision::Obstacle> obstacles;
-  PlannerOptions planner;  ///< as written
-  /// Resolved: model defaults overridden by `planner`; a single grid
-  /// resolution (a number or a 1-element array) goes through the model's
-  /// grid mapping (ModelInfo::grid_resolution_for).
-  PlannerValues settings;
-
-  /// The registry row of `model` (never null for a parsed scenario).
-  [[nodiscard]] const ModelInfo& model_info() const;
-  /// The position part of a state of this scenario's model.
-  [[nodiscard]] Eigen::VectorXd position(const Eigen::VectorXd& state) const;
-  /// A collision::World of dimension position_dim with the vehicle radius,
-  /// holding the obstacles (ids 0, 1, ... in order).
-  [[nodiscard]] collision::World make_world() const;
 };
+
+/// A scenario for model M, every value resolved.
+template <DynamicsModel M>
+struct TypedScenario {
+  using Model = M;
+  ScenarioInfo info;
+  M model;  ///< with the file's `model_parameters` applied
+  /// start, goal, and the bounds (given, else the model's defaults).
+  Problem<M> problem;
+  /// The model's default_settings() overridden by the file's `planner`; grid resolved.
+  Settings<M::state_dim> settings;
+  /// Built once from info.obstacles and info.vehicle_radius (see make_scenario()).
+  std::shared_ptr<const collision::World> world;
+};
+
+namespace detail {
+template <class List>
+struct ScenarioVariantOf;
+template <DynamicsModel... M>
+struct ScenarioVariantOf<models::ModelList<M...>> {
+  using type = std::variant<TypedScenario<M>...>;
+};
+}  // namespace detail
+
+/// A parsed scenario of any shipped model.
+class Scenario {
+ public:
+  using Variant = typename detail::ScenarioVariantOf<models::ShippedModels>::type;
+
+  explicit Scenario(Variant v) : v_(std::move(v)) {}
+  template <DynamicsModel M>
+  explicit Scenario(TypedScenario<M> s) : v_(std::move(s)) {}
+
+  [[nodiscard]] const Variant& variant() const { return v_; }
+  [[nodiscard]] Variant& variant() { return v_; }
+  /// Call f(const TypedScenario<M>&) for this scenario's model.
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    return std::visit(std::forward<F>(f), v_);
+  }
+  /// The typed scenario of model M. \throws std::bad_variant_access for another model.
+  template <DynamicsModel M>
+  [[nodiscard]] const TypedScenario<M>& as() const {
+    return std::get<TypedScenario<M>>(v_);
+  }
+  template <DynamicsModel M>
+  [[nodiscard]] TypedScenario<M>& as() {
+    return std::get<TypedScenario<M>>(v_);
+  }
+
+  [[nodiscard]] const ScenarioInfo& info() const {
+    return std::visit([](const auto& s) -> const ScenarioInfo& { return s.info; }, v_);
+  }
+  [[nodiscard]] ScenarioInfo& info() {
+    return std::visit([](auto& s) -> ScenarioInfo& { return s.info; }, v_);
+  }
+  [[nodiscard]] const std::string& name() const { return info().name; }
+  /// The `model` name (M::name).
+  [[nodiscard]] std::string_view model() const {
+    return std::visit([](const auto& s) { return std::decay_t<decltype(s)>::Model::name; }, v_);
+  }
+  [[nodiscard]] int position_dim() const {
+    return std::visit([](const auto& s) { return std::decay_t<decltype(s)>::Model::position_dim; }, v_);
+  }
+  [[nodiscard]] const collision::World& world() const {
+    return *std::visit([](const auto& s) { return s.world.get(); }, v_);
+  }
+
+ private:
+  Variant v_;
+};
+
+/// The scenario format's `type` of an obstacle: sphere, box, polygon or heightmap.
+[[nodiscard]] const char* obstacle_kind(const collision::Obstacle& obstacle);
+
+/// A library ProblemError as the scenario file names it: settings fields
+/// live under `planner.` (e.g. `planner.grid_resolution: ...`), the others
+/// (start, goal, bounds) at the top level.
+[[nodiscard]] std::string scenario_message(const ProblemError& e);
+
+/// The `model` names of models::ShippedModels, in the format's order.
+[[nodiscard]] std::span<const std::string_view> model_names();
+
+/// Call f(std::type_identity<M>{}) for the shipped model M named `name` and
+/// return true, or return false when no shipped model has that name.
+template <class F>
+bool with_model(std::string_view name, F&& f) {
+  return [&]<DynamicsModel... M>(models::ModelList<M...>) {
+    return ((M::name == name ? (f(std::type_identity<M>{}), true) : false) || ...);
+  }(models::ShippedModels{});
+}
+
+/// Build the world of `s` from s.info (obstacle errors name `obstacles[i].<field>`),
+/// validate the problem against it (sbmpc::validate) and wrap it. This is how
+/// parse_scenario() finishes, and how a program makes a Scenario of its own.
+/// \throws ScenarioError naming the field.
+template <DynamicsModel M>
+[[nodiscard]] Scenario make_scenario(TypedScenario<M> s) {
+  constexpr int P = M::position_dim;
+  std::shared_ptr<collision::World> world;
+  try {
+    world = std::make_shared<collision::World>(P, s.info.vehicle_radius);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("vehicle.radius: ") + e.what());
+  }
+  for (std::size_t i = 0; i < s.info.obstacles.size(); ++i) {
+    try {
+      (void)world->add(s.info.obstacles[i]);
+    } catch (const std::invalid_argument& e) {  // "<field>: <reason>" of the obstacle
+      throw ScenarioError("obstacles[" + std::to_string(i) + "]." + e.what());
+    }
+  }
+  s.settings = resolve_grid(s.model, s.settings);
+  try {
+    validate_problem(s.model, s.problem, *world, s.settings);
+  } catch (const ProblemError& e) {
+    std::string what = scenario_message(e);
+    if (e.field() == "start.state" && !world->point_free(s.model.position(s.problem.start))) {
+      // Name the (first) obstacle that holds the start.
+      for (std::size_t i = 0; i < s.info.obstacles.size(); ++i) {
+        collision::World single(P, s.info.vehicle_radius);
+        (void)single.add(s.info.obstacles[i]);
+        if (!single.point_free(s.model.position(s.problem.start))) {
+          what = "start.state: start position is inside obstacles[" + std::to_string(i) + "] (" +
+                 obstacle_kind(s.info.obstacles[i]) + ")";
+          break;
+        }
+      }
+    }
+    throw ScenarioError(what);
+  }
+  s.world = std::move(world);
+  return Scenario(std::move(s));
+}
 
 /// Parse and validate a scenario document. A missing `name` stays empty.
 /// \throws ScenarioError naming the offending field.
@@ -133,45 +190,15 @@ struct Scenario {
 /// \throws ScenarioError (also when the file cannot be read).
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& path);
 
-/// Serialize a scenario as given: bounds and planner fields only when they were
-/// given (the rest stay defaults), so parse_scenario() of the text returns an
-/// equal scenario.
+/// Serialize a scenario from its typed values: the bounds always, `planner`
+/// with the fields that differ from the model's default_settings(), and
+/// `model_parameters` with the parameters that differ from the model's
+/// defaults; parse_scenario() of the text gives back equal values.
 [[nodiscard]] std::string scenario_to_json(const Scenario& scenario);
 
 /// Write scenario_to_json() to `path` atomically (temp file + rename).
 /// \throws std::runtime_error on I/O failure (naming the path).
 void write_scenario(const Scenario& scenario, const std::filesystem::path& path);
-
-// ---- Conversions to the compile-time types of the core -------------------
-
-/// Copy a run-time vector of length N into a fixed-size one.
-template <int N>
-[[nodiscard]] Vec<N> to_vec(const Eigen::VectorXd& v) {
-  if (v.size() != N) throw std::invalid_argument("sbmpc::io::to_vec: dimension mismatch");
-  return Vec<N>(v);
-}
-
-/// Run-time bounds to sbmpc::Bounds<N>.
-template <int N>
-[[nodiscard]] Bounds<N> to_bounds(const DynamicBounds& b) {
-  return {to_vec<N>(b.min), to_vec<N>(b.max)};
-}
-
-/// The resolved planner values as sbmpc::Settings<StateDim>.
-template <int StateDim>
-[[nodiscard]] Settings<StateDim> to_settings(const PlannerValues& p) {
-  Settings<StateDim> s;
-  s.branching = p.branching;
-  s.grid_resolution = to_vec<StateDim>(p.grid_resolution);
-  s.integrator = p.integrator;
-  s.integration_step = p.integration_step;
-  s.control_period = p.control_period;
-  s.g_weight = p.g_weight;
-  s.h_weight = p.h_weight;
-  s.max_expansions = p.max_expansions;
-  s.time_limit = p.time_limit;
-  return s;
-}
 
 /// Text of an Integrator as in the file format (`euler`, `rk4`).
 [[nodiscard]] std::optional<Integrator> parse_integrator(std::string_view text);

@@ -30,16 +30,7 @@ struct Kinematic2D {
   }
 
   /// Table 4.2: B = 10, grid 0.1 m (x, y), T = 0.1 s, control period 1 s, f = 0.8 g + h.
-  [[nodiscard]] Settings<3> default_settings() const {
-    Settings<3> s;
-    s.branching = 10;
-    s.grid_resolution = grid_resolution(0.1);
-    s.integration_step = 0.1;
-    s.control_period = 1.0;
-    s.g_weight = 0.8;
-    s.h_weight = 1.0;
-    return s;
-  }
+  [[nodiscard]] Settings<3> default_settings() const { return {.grid_resolution = grid_resolution(0.1)}; }
 
   /// x, y in [-5, 30] m, psi in [-2 pi, 2 pi] (the public Table 4.3 scenarios' choice).
   [[nodiscard]] Bounds<3> default_state_bounds() const {

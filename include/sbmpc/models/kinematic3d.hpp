@@ -112,14 +112,7 @@ struct Kinematic3D {
   /// text gives no weights, so Table 4.2's f = 0.8 g + h (100 % on sec. 4.2.4 vs
   /// 25x the expansions with g + h, see docs/kinematic3d.md).
   [[nodiscard]] Settings<6> default_settings() const {
-    Settings<6> s;
-    s.branching = 25;
-    s.grid_resolution = grid_resolution(0.1);
-    s.integration_step = 0.1;
-    s.control_period = 1.0;
-    s.g_weight = 0.8;
-    s.h_weight = 1.0;
-    return s;
+    return {.branching = 25, .grid_resolution = grid_resolution(0.1)};  // T, period, weights: Table 4.2's
   }
 
   /// Table 4.5: x, y in [-5, 30] m, z in [-20, 0] m, phi, theta in [-15, 15] deg,

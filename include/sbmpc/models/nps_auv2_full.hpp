@@ -119,14 +119,12 @@ class NpsAuv2Common {
 
   /// Table 4.7: B = 20, grid 0.5 m (position), T = 0.5 s, control period 10 s, f = g + 1.2 h.
   [[nodiscard]] Settings<12> default_settings() const {
-    Settings<12> s;
-    s.branching = 20;
-    s.grid_resolution = grid_resolution(0.5);
-    s.integration_step = 0.5;
-    s.control_period = 10.0;
-    s.g_weight = 1.0;
-    s.h_weight = 1.2;
-    return s;
+    return {.branching = 20,
+            .grid_resolution = grid_resolution(0.5),
+            .integration_step = 0.5,
+            .control_period = 10.0,
+            .g_weight = 1.0,
+            .h_weight = 1.2};
   }
 
  private:

@@ -8,14 +8,17 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <new>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <sbmpc/collision/world.hpp>
 #include <string>
 #include <thread>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 // ----------------------------------------------- allocation counting hook
@@ -129,6 +132,64 @@ TEST_CASE("world: invalid obstacles are rejected", "[collision]") {
   // In 2D the z range is ignored, even when inverted.
   World w2(2);
   CHECK_NOTHROW(w2.add(Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, 1, 0}));
+}
+
+namespace {
+/// what() of the std::invalid_argument World::add throws for `o`, or "" if none.
+std::string add_error(World& w, const Obstacle& o) {
+  try {
+    (void)w.add(o);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+/// The field part of "<field>: <reason>" ("" if not of that form).
+std::string field_of(const std::string& what) {
+  const auto colon = what.find(": ");
+  return colon == std::string::npos ? "" : what.substr(0, colon);
+}
+}  // namespace
+
+TEST_CASE("world: add errors name the scenario field", "[collision]") {
+  const double nan = std::nan("");
+  const double inf = std::numeric_limits<double>::infinity();
+  World w(3);
+  auto field = [&](const Obstacle& o) { return field_of(add_error(w, o)); };
+  // Sphere.
+  CHECK(add_error(w, Sphere{V3::Zero(), -1.0}) == "radius: must be >= 0, got -1");
+  CHECK(field(Sphere{V3::Zero(), nan}) == "radius");
+  CHECK(field(Sphere{V3::Zero(), inf}) == "radius");
+  CHECK(add_error(w, Sphere{V3(0, nan, 0), 1.0}) == "center[1]: not a finite number, got nan");
+  CHECK(field(Sphere{V3(0, 0, -inf), 1.0}) == "center[2]");
+  // Box.
+  CHECK(add_error(w, Box{V3::Zero(), V3(-1, 1, 1), 0.0}) == "size[0]: must be >= 0, got -1");
+  CHECK(field(Box{V3::Zero(), V3(1, 1, inf), 0.0}) == "size[2]");
+  CHECK(field(Box{V3(inf, 0, 0), V3(1, 1, 1), 0.0}) == "center[0]");
+  CHECK(field(Box{V3::Zero(), V3(1, 1, 1), nan}) == "yaw");
+  // Polygon.
+  CHECK(add_error(w, Polygon{{V2(0, 0), V2(1, 0)}, 0, 1}) == "vertices: expected at least 3 vertices, got 2");
+  CHECK(field(Polygon{{V2(0, 0), V2(1, 0), V2(2, 0)}, 0, 1}) == "vertices");  // collinear
+  CHECK(field(Polygon{{V2(0, 0), V2(1, 0), V2(1, 0), V2(0, 0)}, 0, 1}) == "vertices");  // repeated
+  CHECK(field(Polygon{{V2(0, 0), V2(1, 0), V2(1, 1), V2(nan, 1)}, 0, 1}) == "vertices[3]");
+  CHECK(add_error(w, Polygon{{V2(0, 0), V2(1, 1), V2(1, 0), V2(0, 1)}, 0, 1}) ==
+        "vertices: self-intersecting (edge 0-1 crosses edge 2-3)");
+  // Edges are named by the input's indices, also after a dropped repeated vertex.
+  CHECK(add_error(w, Polygon{{V2(0, 0), V2(0, 0), V2(1, 1), V2(1, 0), V2(0, 1)}, 0, 1}) ==
+        "vertices: self-intersecting (edge 0-2 crosses edge 3-4)");
+  CHECK(field(Polygon{{V2(0, 0), V2(2, 0), V2(2, 2), V2(1, 0), V2(0, 2)}, 0, 1}) == "vertices");  // touching
+  CHECK(field(Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, 1, 0}) == "z_range");
+  CHECK(field(Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, nan, 0}) == "z_range[0]");
+  CHECK(field(Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, 0, inf}) == "z_range[1]");
+  CHECK(w.size() == 0);  // nothing was added
+  // In a 2D world the z range is not checked.
+  World w2(2);
+  CHECK(add_error(w2, Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, 1, 0}).empty());
+  CHECK(add_error(w2, Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, -inf, inf}).empty());
+  // A heightmap in a 2D world (the other heightmap fields: test_heightmap.cpp).
+  sbmpc::collision::Heightmap t;
+  t.depths = {{0.0, 0.0}, {0.0, 0.0}};
+  CHECK(add_error(w2, t) == "type: heightmap needs a 3-D world");
 }
 
 TEST_CASE("world 2D: a circle, touching counts as collision", "[collision]") {
@@ -624,25 +685,91 @@ TEST_CASE("world: warm fast-path queries do not allocate", "[collision]") {
 
 TEST_CASE("world: concurrent queries give the single-threaded answers", "[collision]") {
   std::mt19937_64 rng(13);
-  World w(3, 0.1);
-  for (const auto& o : random_scene(rng, 3).obstacles) w.add(o);
+  const RandomScene scene = random_scene(rng, 3);
   std::uniform_real_distribution<double> xy(-2.0, 22.0);
   std::uniform_real_distribution<double> zz(-12.0, 2.0);
   std::vector<V3> pts(2000);
   for (auto& p : pts) p = V3(xy(rng), xy(rng), zz(rng));
-  // No warm-up: the threads race on the lazy build.
+  auto answers_of = [&](const World& w) {
+    std::vector<char> out;
+    out.reserve(pts.size() * 3);
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      out.push_back(static_cast<char>(w.point_free(pts[i])));
+      out.push_back(static_cast<char>(w.segment_free(pts[i], pts[i + 1])));
+      if (i % 8 == 0) out.push_back(static_cast<char>(w.segment_free_fcl(pts[i], pts[i + 1])));
+    }
+    return out;
+  };
+  // The single-threaded answers, on a world of its own.
+  World reference(3, 0.1);
+  for (const auto& o : scene.obstacles) reference.add(o);
+  const std::vector<char> expected = answers_of(reference);
+  // A fresh world, no warm-up: the threads race on both lazy builds.
+  World w(3, 0.1);
+  for (const auto& o : scene.obstacles) w.add(o);
+  REQUIRE(w.fcl_objects_built() == 0);
   std::vector<std::vector<char>> answers(4);
   std::vector<std::thread> threads;
-  for (std::size_t t = 0; t < answers.size(); ++t)
-    threads.emplace_back([&, t] {
-      auto& out = answers[t];
-      out.reserve(pts.size() * 3);
-      for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-        out.push_back(static_cast<char>(w.point_free(pts[i])));
-        out.push_back(static_cast<char>(w.segment_free(pts[i], pts[i + 1])));
-        if (i % 8 == 0) out.push_back(static_cast<char>(w.segment_free_fcl(pts[i], pts[i + 1])));
-      }
-    });
+  for (std::size_t t = 0; t < answers.size(); ++t) threads.emplace_back([&, t] { answers[t] = answers_of(w); });
   for (auto& th : threads) th.join();
-  for (std::size_t t = 1; t < answers.size(); ++t) CHECK(answers[t] == answers[0]);
+  CHECK(w.fcl_objects_built() == reference.fcl_objects_built());
+  for (std::size_t t = 0; t < answers.size(); ++t) {
+    INFO("thread " << t);
+    REQUIRE(answers[t].size() == expected.size());
+    std::size_t mismatches = 0;
+    for (std::size_t k = 0; k < expected.size(); ++k) mismatches += answers[t][k] != expected[k] ? 1 : 0;
+    CHECK(mismatches == 0);
+  }
+}
+
+TEST_CASE("world: FCL geometry is built only by the first *_fcl query", "[collision][fcl]") {
+  for (const int dim : {2, 3}) {
+    INFO("dimension " << dim);
+    World w(dim, 0.2);
+    w.add(Sphere{V3(0, 0, -5), 1.0});
+    w.add(Sphere{V3(6, 0, -5), 0.5});
+    w.add(Box{V3(3, 3, -5), V3(1, 2, 1), 0.3});
+    w.add(u_shape(-6, -3));
+    if (dim == 3) {
+      sbmpc::collision::Heightmap floor;
+      floor.origin = V2(-2, -2);
+      floor.cell = 1.0;
+      floor.depths.assign(5, std::vector<double>(6, -20.0));
+      floor.depths[2][3] = -18.0;
+      w.add(floor);
+    }
+    const std::size_t allocs_before = g_allocations.load();
+    std::size_t n_free = 0;
+    for (int i = 0; i < 200; ++i) {
+      const V3 a(-3 + 0.05 * i, 0.02 * i, -4.5 - 0.08 * i);
+      const V3 b = a + V3(0.3, 0.1, -0.2);
+      n_free += w.point_free(a) ? 1 : 0;
+      n_free += w.segment_free(a, b) ? 1 : 0;
+      n_free += w.point_free(V2(a.head<2>())) ? 1 : 0;
+      n_free += w.segment_free(V2(a.head<2>()), V2(b.head<2>())) ? 1 : 0;
+    }
+    const std::size_t fast_allocs = g_allocations.load() - allocs_before;
+    INFO(n_free << " free answers, " << fast_allocs << " allocations (the first query builds the grid)");
+    CHECK(n_free > 0);
+    CHECK(w.fcl_objects_built() == 0);
+    // The grid build allocates a few dozen times; FCL objects (one BVH of
+    // 200 triangles, 6+ convex prisms) would add far more.
+    CHECK(fast_allocs < 200);
+    // The first reference query builds everything: 2 spheres, 1 box, the U's
+    // 6 triangles (8 vertices), and the terrain's BVH.
+    CHECK_FALSE(w.segment_free_fcl(V3(-3, 0, -5), V3(3, 0, -5)));
+    const std::size_t built = w.fcl_objects_built();
+    CHECK(built == std::size_t(2 + 1 + 6 + (dim == 3 ? 1 : 0)));
+    CHECK(w.point_free_fcl(V3(20, 20, 0)));
+    CHECK(w.fcl_objects_built() == built);  // not rebuilt
+    // add / remove: only the new obstacle is built.
+    const auto id = w.add(Sphere{V3(10, 10, -5), 1.0});
+    CHECK(w.point_free(V3(10, 10, -5)) == false);
+    CHECK(w.fcl_objects_built() == built);
+    CHECK_FALSE(w.point_free_fcl(V3(10, 10, -5)));
+    CHECK(w.fcl_objects_built() == built + 1);
+    w.remove(id);
+    CHECK(w.point_free_fcl(V3(10, 10, -5)));
+    CHECK(w.fcl_objects_built() == built + 1);
+  }
 }

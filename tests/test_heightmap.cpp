@@ -14,6 +14,7 @@
 #include <random>
 #include <sbmpc/collision/world.hpp>
 #include <stdexcept>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -104,6 +105,74 @@ TEST_CASE("heightmap: invalid terrain is rejected", "[collision][heightmap]") {
   bad.base = -10.0;  // equal is allowed
   CHECK_NOTHROW(w.add(bad));
   CHECK(w.size() == 2);
+}
+
+namespace {
+/// what() of the std::invalid_argument World::add throws for `t`, or "" if none.
+std::string add_error(World& w, const Heightmap& t) {
+  try {
+    (void)w.add(t);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+/// The field part of "<field>: <reason>" ("" if not of that form).
+std::string field_of(const std::string& what) {
+  const auto colon = what.find(": ");
+  return colon == std::string::npos ? "" : what.substr(0, colon);
+}
+}  // namespace
+
+TEST_CASE("heightmap: add errors name the scenario field", "[collision][heightmap]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  World w(3);
+  const Heightmap ok = make_terrain(V2(0, 0), 1.0, 3, 4, [](double, double) { return -10.0; });
+  auto field = [&](const Heightmap& t) { return field_of(add_error(w, t)); };
+  World planar(2);
+  CHECK(add_error(planar, ok) == "type: heightmap needs a 3-D world");
+  auto bad = ok;
+  bad.depths.resize(1);
+  CHECK(add_error(w, bad) == "depths: at least 2 x 2 depths (rows of numbers), got 1 row(s)");
+  bad.depths.clear();
+  CHECK(field(bad) == "depths");
+  bad = make_terrain(V2(0, 0), 1.0, 3, 1, [](double, double) { return -10.0; });
+  CHECK(field(bad) == "depths");
+  bad = ok;
+  bad.depths[1].pop_back();
+  CHECK(add_error(w, bad) == "depths[1]: rows must all have the same length: expected 4 numbers as in depths[0], got 3");
+  bad = ok;
+  bad.depths[2][3] = nan;
+  CHECK(add_error(w, bad) == "depths[2][3]: not a finite number, got nan");
+  bad.depths[2][3] = -inf;
+  CHECK(field(bad) == "depths[2][3]");
+  bad = ok;
+  bad.cell = 0.0;
+  CHECK(add_error(w, bad) == "cell: must be > 0, got 0");
+  bad.cell = -1.5;
+  CHECK(field(bad) == "cell");
+  bad.cell = inf;
+  CHECK(field(bad) == "cell");
+  bad.cell = nan;
+  CHECK(field(bad) == "cell");
+  bad = ok;
+  bad.origin.y() = inf;
+  CHECK(add_error(w, bad) == "origin[1]: not a finite number, got inf");
+  bad = ok;
+  bad.base = nan;
+  CHECK(field(bad) == "base");
+  bad.base = -9.0;
+  CHECK(add_error(w, bad) == "base: above the lowest depth (-9 > -10); the solid lies between base and the surface");
+  // More than Heightmap::max_depths depths: 2^12 rows of (as depths[0] says) 2^12 + 1; the count
+  // is checked before the other rows are read, so they may stay empty here.
+  bad = ok;
+  bad.depths.assign(std::size_t{1} << 12, {});
+  bad.depths[0].assign((std::size_t{1} << 12) + 1, -10.0);
+  CHECK(field(bad) == "depths");
+  CHECK(add_error(w, bad).find("more than 16777216 depths (4096 x 4097)") != std::string::npos);
+  CHECK(w.size() == 0);
+  CHECK(add_error(w, ok).empty());
 }
 
 TEST_CASE("heightmap: surface formula, accessors and bounds", "[collision][heightmap]") {

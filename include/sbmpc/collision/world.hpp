@@ -8,14 +8,18 @@
 /// Two query paths answer the same question:
 ///  - the fast path (`point_free`, `segment_free`): a uniform grid over the
 ///    obstacles' inflated bounding boxes as broad phase, closed-form exact
-///    distances as narrow phase; allocation-free, no virtual calls;
+///    distances as narrow phase (the kernels are public, in
+///    <sbmpc/collision/distance.hpp>); allocation-free, no virtual calls;
 ///  - the reference path (`point_free_fcl`, `segment_free_fcl`): FCL shapes
 ///    (fcl::Sphered, fcl::Boxd; in 2D fcl::Cylinderd and tall boxes; polygons
 ///    as a union of convex triangular prisms from an ear-clipping
 ///    triangulation) held in an FCL DynamicAABBTree broad-phase manager,
 ///    queried with a sphere or capsule. Slower (100-300 ns per query), used
 ///    to validate the fast path (tests/test_collision.cpp) and as the place
-///    where mesh geometry would go.
+///    where mesh geometry would go. Built lazily: no FCL geometry, manager,
+///    triangulation or terrain BVH exists until the first `*_fcl` query
+///    (see fcl_objects_built()), so a World used only through the fast path
+///    never pays for FCL.
 ///
 /// All fast-path narrow phases are exact, including the swept segment
 /// against yawed boxes and against non-convex polygon prisms in 3D (no
@@ -27,18 +31,25 @@
 /// Seafloor terrain (`Heightmap`, 3D worlds only): a grid of depths turned
 /// into a triangle mesh, the solid below it counting as inside. Fast path:
 /// one grid item per heightmap cell, exact segment-vs-column test (see
-/// world.cpp); reference path: an fcl::BVHModel<OBBRSS> of the closed
-/// boundary mesh plus an FCL probe for queries wholly inside the solid.
-/// Heightmap is the fourth alternative of `Obstacle` (so scenario files can
-/// hold it); add(const Obstacle&) forwards it to add(const Heightmap&), and
-/// obstacle() / heightmap() read it back.
+/// src/collision/heightmap.hpp); reference path: an fcl::BVHModel<OBBRSS> of
+/// the closed boundary mesh plus an FCL probe for queries wholly inside the
+/// solid. Heightmap is the fourth alternative of `Obstacle` (so scenario
+/// files can hold it); add(const Obstacle&) forwards it to
+/// add(const Heightmap&), and obstacle() / heightmap() read it back.
+///
+/// Layout of the implementation (src/collision/): world.cpp composes the
+/// parts and validates obstacles; broad_phase.* is the uniform grid;
+/// polygon.* cleans, validates and triangulates polygons; heightmap.* holds
+/// terrain validation, the per-cell fast path and the boundary mesh;
+/// fcl_reference.* is the only place that includes FCL.
 ///
 /// Extending the obstacle set further: add the aggregate below and append it
-/// to the `Obstacle` variant, then in world.cpp give it a bounding box, an
-/// exact (or conservative) narrow-phase routine with its own kind tag in the
-/// grid, and an FCL geometry (a BVHModel for a mesh); every std::visit over
-/// Obstacle (world.cpp, src/io/scenario.cpp) is exhaustive and must get a
-/// branch. No World member signature changes.
+/// to the `Obstacle` variant, then give it a bounding box and validation in
+/// world.cpp, an exact (or conservative) narrow-phase routine with its own
+/// kind tag in world.cpp's Scene (kernels in distance.hpp), and an FCL
+/// geometry in fcl_reference.cpp (a BVHModel for a mesh); every std::visit
+/// over Obstacle (world.cpp, fcl_reference.cpp, src/io/scenario.cpp) is
+/// exhaustive and must get a branch. No World member signature changes.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
@@ -134,7 +145,9 @@ concept PositionExpression = requires(const T& t) {
 /// number of threads. add() and remove() must not run concurrently with
 /// anything else on the same World. The first query after add()/remove()
 /// rebuilds the broad phase (under an internal lock, allocates); later
-/// fast-path queries do not allocate. A moved-from World may only be
+/// fast-path queries do not allocate. The first *_fcl query after
+/// add()/remove() likewise brings the FCL reference path up to date; the
+/// fast path never builds FCL objects. A moved-from World may only be
 /// destroyed or assigned to.
 class World {
  public:
@@ -150,14 +163,23 @@ class World {
 
   /// Adds an obstacle and returns its id (ids are never reused). A
   /// Heightmap alternative is forwarded to add(const Heightmap&).
-  /// \throws std::invalid_argument on a negative or non-finite size, a
-  ///         polygon with < 3 vertices, zero area or self-intersections,
-  ///         (3D world) z_min > z_max, or an invalid heightmap (see below).
+  /// \throws std::invalid_argument on a negative or non-finite radius or
+  ///         size, a non-finite center or yaw, a polygon with < 3 (distinct,
+  ///         non-collinear) vertices, a non-finite vertex, zero area or
+  ///         self-intersections, (3D world) a non-finite z range or
+  ///         z_min > z_max, or an invalid heightmap (see below). what() is
+  ///         "<field>: <reason>", <field> being the obstacle's scenario-file
+  ///         key relative to the obstacle ("radius", "center[1]", "size[0]",
+  ///         "yaw", "vertices", "vertices[3]", "z_range", "z_range[0]", ...),
+  ///         e.g. "radius: must be >= 0, got -1". The world is unchanged.
   std::size_t add(const Obstacle& obstacle);
   /// Adds a terrain obstacle and returns its id (shared id space with the
-  /// other obstacles). \throws std::invalid_argument in a 2D world, for
-  /// fewer than 2 x 2 depths, ragged rows, a non-finite or non-positive
-  /// cell, non-finite origin, depths or base, or a base above the lowest depth.
+  /// other obstacles). \throws std::invalid_argument ("<field>: <reason>"
+  /// as above) in a 2D world ("type"), for fewer than 2 x 2 depths or more
+  /// than max_depths ("depths"), ragged rows ("depths[i]"), non-finite
+  /// depths ("depths[i][j]"), a non-finite or non-positive cell ("cell"), a
+  /// non-finite origin ("origin[k]"), a non-finite base or one above the
+  /// lowest depth ("base").
   std::size_t add(const Heightmap& terrain);
   /// Removes obstacle `id`. \throws std::out_of_range if there is none.
   void remove(std::size_t id);
@@ -193,12 +215,21 @@ class World {
   /// of radius max(vehicle_radius, thin_radius): for a point vehicle the
   /// capsule is 1e-7 m thick, so FCL may report contact up to that much
   /// early. FCL's GJK tolerance (1e-6) bounds the rest of the difference.
-  /// Thread-safe; per-thread query objects are reused, never re-created,
+  /// Thread-safe; the first call after add()/remove() builds the FCL
+  /// objects (see fcl_objects_built()); per-thread query objects are reused, never re-created,
   /// but fcl::collide itself allocates (about 8-20 times per query).
   [[nodiscard]] bool point_free_fcl(const Eigen::Vector2d& p) const;
   [[nodiscard]] bool point_free_fcl(const Eigen::Vector3d& p) const;
   [[nodiscard]] bool segment_free_fcl(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   [[nodiscard]] bool segment_free_fcl(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  /// Number of FCL collision objects built so far for the reference path
+  /// (one per sphere / box / heightmap, one per triangle of a polygon;
+  /// cumulative, never decreasing). 0 until the first *_fcl query: the
+  /// FCL objects, the FCL manager, the polygons' triangulation and the
+  /// terrain BVHs are built by the first *_fcl query after add() / remove()
+  /// (under an internal lock, so concurrent const queries stay safe).
+  [[nodiscard]] std::size_t fcl_objects_built() const;
 
   /// Radius of the FCL query shape used for a point vehicle (see above).
   static constexpr double thin_radius = 1e-7;

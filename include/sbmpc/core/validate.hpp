@@ -134,15 +134,15 @@ void validate_problem(const M& model, const Problem<M>& problem, const Checker& 
     throw ProblemError("goal.radius", "must be finite and >= 0, got " + num(goal.radius));
   // The goal ball must meet the position box of the state bounds.
   const Vec<P> lo = model.position(sb.min), hi = model.position(sb.max);
-  double d2 = 0.0;
+  Vec<P> gap = Vec<P>::Zero();
   for (int i = 0; i < P; ++i) {
     const double a = std::min(lo[i], hi[i]), b = std::max(lo[i], hi[i]);
     const double c = goal.position[i];
-    const double d = c < a ? a - c : (c > b ? c - b : 0.0);
-    d2 += d * d;
+    gap[i] = c < a ? a - c : (c > b ? c - b : 0.0);
   }
-  if (std::sqrt(d2) > goal.radius)
-    throw ProblemError("goal.position", "the goal region lies outside the state bounds (" + num(std::sqrt(d2)) +
+  const double distance = gap.stableNorm();  // no overflow for a goal at 1e308
+  if (distance > goal.radius)
+    throw ProblemError("goal.position", "the goal region lies outside the state bounds (" + num(distance) +
                                             " m from their position box, radius " + num(goal.radius) + ")");
   if (!checker.point_free(model.position(x)))
     throw ProblemError("start.state", "the start position is in collision with an obstacle");

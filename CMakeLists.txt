@@ -32,11 +32,20 @@ target_include_directories(sbmpc_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sbmpc_core INTERFACE Eigen3::Eigen)
+# Replay exactness (README, "Replay exactness and compiler flags"): the search's rollout
+# and sbmpc::simulate() must round identically, so no FMA contraction in any consumer.
+target_compile_options(sbmpc_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
 
 # sbmpc::sbmpc: the core plus the compiled part (FCL world, JSON I/O) in src/.
 add_library(sbmpc
   src/collision/world.cpp
+  src/collision/broad_phase.cpp
+  src/collision/polygon.cpp
+  src/collision/heightmap.cpp
+  src/collision/fcl_reference.cpp
   src/io/scenario.cpp
+  src/io/json_detail.cpp
+  src/io/atomic_file.cpp
   src/io/result.cpp
   src/io/run.cpp
 )
@@ -56,13 +65,18 @@ if(SBMPC_BUILD_CLI)
   install(TARGETS sbmpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Installation and the CMake package: find_package(sbmpc CONFIG REQUIRED) -> sbmpc::sbmpc
-install(TARGETS sbmpc sbmpc_core EXPORT sbmpcTargets
+# Installation and the CMake package, by component (cmake/sbmpcConfig.cmake.in):
+#   find_package(sbmpc CONFIG REQUIRED)                  -> sbmpc::sbmpc (+ sbmpc::core); needs Eigen3, fcl, nlohmann_json
+#   find_package(sbmpc CONFIG REQUIRED COMPONENTS core)  -> sbmpc::core only; needs Eigen3 only
+# Two export sets, so that loading the core never references fcl or nlohmann_json targets.
+install(TARGETS sbmpc_core EXPORT sbmpcCoreTargets)
+install(TARGETS sbmpc EXPORT sbmpcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/sbmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(SBMPC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sbmpc)
+install(EXPORT sbmpcCoreTargets NAMESPACE sbmpc:: DESTINATION ${SBMPC_CMAKE_DIR})
 install(EXPORT sbmpcTargets NAMESPACE sbmpc:: DESTINATION ${SBMPC_CMAKE_DIR})
 configure_package_config_file(cmake/sbmpcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfig.cmake
                               INSTALL_DESTINATION ${SBMPC_CMAKE_DIR})

@@ -2,7 +2,7 @@
 # Installs every build, test and plot dependency of sbmpc from Debian 12 packages.
 # Run as root (or with sudo). Nothing else is downloaded by the build.
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev libfcl-dev libccd-dev nlohmann-json3-dev libcli11-dev
+packages=(build-essential clang cmake libeigen3-dev libfcl-dev libccd-dev nlohmann-json3-dev libcli11-dev
           catch2 libbenchmark-dev python3-matplotlib
           libnlopt-cxx-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)
 # NLopt, OMPL and the boost libraries OMPL's CMake config links: the section 4.1 baselines in benchmarks/

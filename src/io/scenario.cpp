@@ -281,7 +281,7 @@ void parse_parameters(const json& j, models::NpsAuv2Decoupled& model) {
   for (const auto& [key, value] : j.items()) {
     if (parse_sampling(key, value, sampling)) continue;
     const auto it = std::find_if(decoupled_params.begin(), decoupled_params.end(),
-                                 [&](const auto& p) { return p.first == key; });
+                                 [&key = key](const auto& p) { return p.first == key; });
     if (it == decoupled_params.end()) {
       std::string known = "sampled_inputs, pinned_inputs";
       for (const auto& p : decoupled_params) known += ", " + std::string(p.first);

@@ -1,6 +1,7 @@
 // SBMPC planning with the NPS AUV II models (section 4.3): a few public
 // sec-4.3.1 scenario files per model planned and independently verified
-// (exact replay, bounds, FCL collision checks, goal), the input-sampling choice
+// (exact replay, bounds, FCL collision checks, goal, cost == path length), the
+// scenario bound through io::load_scenario + as<M>(), the input-sampling choice
 // (pinned inputs through degenerate bounds), the position-only grid mapping.
 // Budgets are expansions, never seconds.
 #include <catch2/catch.hpp>
@@ -30,24 +31,14 @@ std::filesystem::path scenario_file(const char* dir, int k) {
   return std::filesystem::path(SBMPC_DATA_DIR) / "scenarios" / dir / name;
 }
 
+/// The typed binding of a public file (io::load_scenario + as<M>()), with a budget
+/// in expansions instead of seconds.
 template <class M>
-sbmpc::Settings<12> settings_of(const io::Scenario& sc, const M& model) {
-  auto s = io::to_settings<12>(sc.settings);
-  if (sc.planner.grid_resolution && sc.planner.grid_resolution->size() == 1)
-    s.grid_resolution = model.grid_resolution((*sc.planner.grid_resolution)[0]);
-  s.time_limit = 0.0;        // no wall clock in tests
-  s.max_expansions = 20000;  // budget in expansions
-  return s;
-}
-
-template <class M>
-typename sbmpc::Sbmpo<M, col::World>::Problem problem_of(const io::Scenario& sc, const M& model) {
-  typename sbmpc::Sbmpo<M, col::World>::Problem pr;
-  pr.start = io::to_vec<12>(sc.start);
-  pr.goal = {io::to_vec<3>(sc.goal_position), sc.goal_radius};
-  pr.state_bounds = io::to_bounds<12>(sc.state_bounds);
-  pr.input_bounds = model.sampling_bounds(io::to_bounds<5>(sc.input_bounds));
-  return pr;
+io::TypedScenario<M> load_typed(const char* dir, int k) {
+  io::TypedScenario<M> t = io::load_scenario(scenario_file(dir, k)).template as<M>();
+  t.settings.time_limit = 0.0;        // no wall clock in tests
+  t.settings.max_expansions = 20000;  // budget in expansions
+  return t;
 }
 
 /// The independent checks every returned plan must pass.
@@ -56,13 +47,14 @@ void require_valid_plan(const M& model, const col::World& world, const Problem& 
                         const sbmpc::Plan<12, 5>& plan) {
   REQUIRE(plan.status == sbmpc::PlanStatus::success);
   REQUIRE_FALSE(plan.controls.empty());
+  CHECK(plan.cost == Approx(plan.path_length).epsilon(1e-9));  // the distance cost
   const auto replay = sbmpc::simulate(model, s.integrator, s.integration_step, pr.start, plan.controls);
   REQUIRE(replay.size() == plan.trajectory.size());
   double t = 0.0;
   for (const auto& c : plan.controls) {
     CHECK(c.t == Approx(t));
     CHECK(c.duration <= s.control_period + 1e-12);
-    CHECK(pr.input_bounds.contains(c.input));
+    CHECK(sbmpc::sampling_bounds(model, pr.input_bounds).contains(c.input));  // pinned inputs at their pins
     t += c.duration;
   }
   bool exact = true, in_bounds = true, guard = true, free = true;
@@ -85,16 +77,16 @@ void require_valid_plan(const M& model, const col::World& world, const Problem& 
 
 template <class M>
 void plan_and_verify(const M& model, const char* dir, int k) {
-  const io::Scenario sc = io::load_scenario(scenario_file(dir, k));
-  const col::World world = sc.make_world();
-  const auto s = settings_of(sc, model);
-  const auto pr = problem_of(sc, model);
-  sbmpc::Sbmpo<M, col::World> planner(model, world, s);
-  const auto plan = planner.plan(pr);
+  const auto sc = load_typed<M>(dir, k);
+  (void)model;  // the scenario's own model (its model_parameters applied)
+  const col::World& world = *sc.world;
+  sbmpc::Sbmpo<M, col::World> planner(sc.model, world, sc.settings);
+  const auto plan = planner.plan(sc.problem);
   INFO(dir << "/" << k << ": " << sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
-  require_valid_plan(model, world, pr, s, plan);
+  require_valid_plan(sc.model, world, sc.problem, sc.settings, plan);
   // The planner's own collision path agrees with FCL on the start.
-  CHECK(world.point_free(Vec<3>(model.position(pr.start))));
+  CHECK(world.point_free(Vec<3>(sc.model.position(sc.problem.start))));
+  CHECK(world.point_free_fcl(Vec<3>(sc.model.position(sc.problem.start))));
 }
 
 }  // namespace
@@ -162,14 +154,10 @@ TEST_CASE("nps planning: full model plans public sec-4.3.1 files", "[nps][planni
 }
 
 TEST_CASE("nps planning: decoupled plans carry the pinned bow planes", "[nps][planning]") {
-  const Decoupled model;
-  const io::Scenario sc = io::load_scenario(scenario_file("sec-4.3.1-decoupled", 0));
-  const col::World world = sc.make_world();
-  const auto s = settings_of(sc, model);
-  auto pr = problem_of(sc, model);
-  pr.input_bounds = io::to_bounds<5>(sc.input_bounds);  // raw: SBMPO applies the model's sampling choice itself
+  const auto sc = load_typed<Decoupled>("sec-4.3.1-decoupled", 0);
+  const auto& pr = sc.problem;  // raw input bounds: SBMPO applies the model's sampling choice itself
   REQUIRE(pr.input_bounds.min[2] < pr.input_bounds.max[2]);
-  sbmpc::Sbmpo<Decoupled, col::World> planner(model, world, s);
+  sbmpc::Sbmpo<Decoupled, col::World> planner(sc.model, *sc.world, sc.settings);
   const auto plan = planner.plan(pr);
   REQUIRE(plan.status == sbmpc::PlanStatus::success);
   for (const auto& c : plan.controls) {
@@ -183,12 +171,9 @@ TEST_CASE("nps planning: a start with no admissible 10-s control is no_path, not
   // sec-4.3.1-decoupled/051: every sampled control from the start hits an obstacle
   // or leads into a dead end within a few expansions (the decoupled model turns
   // slowly at 1.5 m/s); the search exhausts its graph.
-  const Decoupled model;
-  const io::Scenario sc = io::load_scenario(scenario_file("sec-4.3.1-decoupled", 51));
-  const col::World world = sc.make_world();
-  const auto s = settings_of(sc, model);
-  sbmpc::Sbmpo<Decoupled, col::World> planner(model, world, s);
-  const auto plan = planner.plan(problem_of(sc, model));
+  const auto sc = load_typed<Decoupled>("sec-4.3.1-decoupled", 51);
+  sbmpc::Sbmpo<Decoupled, col::World> planner(sc.model, *sc.world, sc.settings);
+  const auto plan = planner.plan(sc.problem);
   CHECK(plan.status == sbmpc::PlanStatus::no_path);
   CHECK(plan.expansions < 100);
   CHECK(plan.controls.empty());

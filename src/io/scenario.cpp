@@ -158,7 +158,10 @@ collision::Obstacle parse_obstacle(const json& j, const std::string& path, int d
     }
     return p;
   }
-  if (type == "heightmap") return parse_heightmap(j, path);
+  if (type == "heightmap") {
+    if (dim != 3) fail(member_path(path, "type"), "heightmap needs a 3-D model");  // before its fields (format 2.6)
+    return parse_heightmap(j, path);
+  }
   fail(member_path(path, "type"),
        "unknown obstacle type '" + type + "' (expected sphere, box, polygon or heightmap)");
 }

@@ -22,9 +22,13 @@ function(sbmpc_add_test name)
 endfunction()
 
 sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_search.cpp alloc_counter.cpp)
+sbmpc_add_test(test_replay_exact CORE test_replay_exact.cpp)
 sbmpc_add_test(test_models CORE test_kinematic2d.cpp)
 sbmpc_add_test(test_collision test_collision.cpp)
-sbmpc_add_test(test_io test_scenario.cpp)
+sbmpc_add_test(test_distance CORE test_distance.cpp)
+# The scenario / result I/O, one area per file (shared fixtures in io_test_util.hpp).
+sbmpc_add_test(test_io test_scenario_parse.cpp test_scenario_write.cpp test_result_io.cpp test_run.cpp
+               alloc_counter.cpp)
 
 # test_io mutates JSON documents with nlohmann::json directly.
 target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
@@ -68,13 +72,17 @@ if(TARGET sbmpc_cli)
       "unknown_integrator|planner.integrator: unknown integrator" "unknown_format|format: unsupported format"
       "zero_integration_step|planner.integration_step: must be > 0"
       "negative_control_period|planner.control_period: must be > 0" "zero_branching|planner.branching: must be >= 1"
-      "period_not_multiple|planner.control_period: control_period must be a multiple"
+      "period_not_multiple|planner.control_period: must be a whole multiple"
       "start_outside_bounds|start.state[0]: -6 is outside state_bounds"
       "start_in_obstacle|start.state: start position is inside obstacles[0]"
       "unbounded_input|input_bounds.max[0]: must be finite for planning"
       "heightmap_zero_cell|obstacles[0].cell: must be > 0"
       "heightmap_ragged_depths|obstacles[0].depths[1]: rows must all have the same length"
-      "heightmap_2d_model|obstacles[2].type: heightmap needs a 3-D model")
+      "heightmap_2d_model|obstacles[2].type: heightmap needs a 3-D"
+      "zero_grid|planner.grid_resolution: must be > 0"
+      "zero_grid_per_coordinate|planner.grid_resolution: no coordinate is gridded"
+      "goal_outside_bounds|goal.position: the goal region lies outside the state bounds"
+      "model_parameters_unknown|model_parameters.foo: unknown parameter")
   foreach(entry IN LISTS SBMPC_MALFORMED)
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 case)
@@ -149,6 +157,18 @@ if(TARGET sbmpc_cli)
              COMMAND ${CMAKE_COMMAND} -DSBMPC=$<TARGET_FILE:sbmpc_cli> -DSCENARIO=${SBMPC_CLI_DATA}/${s}.json
                      -DWORK_DIR=${SBMPC_CLI_WORK}/replay-${tag} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_and_replay.cmake)
   endforeach()
+  # Every public family planned by `sbmpc batch` gives the pre-refactor results
+  # (statuses, costs, expansions, nodes, controls and trajectory; tests/cli/result_digest.py).
+  find_program(SBMPC_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(SBMPC_PYTHON3 NAMES python3)
+  if(SBMPC_PYTHON3)
+    add_test(NAME cli:same-results
+             COMMAND ${CMAKE_COMMAND} -DSBMPC=$<TARGET_FILE:sbmpc_cli> -DPYTHON=${SBMPC_PYTHON3}
+                     -DDATA_DIR=${SBMPC_CLI_DATA} -DWORK_DIR=${SBMPC_CLI_WORK}/same-results
+                     -DREFERENCE=${SBMPC_CLI_DATA}/reference/plan_results.json
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_results.cmake)
+    set_tests_properties(cli:same-results PROPERTIES TIMEOUT 1800)
+  endif()
   # Simulate exits 0 when it ran, also when the controls break a constraint.
   sbmpc_cli_test(simulate-violation EXIT 0
                  ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${SBMPC_CLI_DATA}/cli/controls_input_violation.json|-o|${SBMPC_CLI_WORK}/simulate-violation/s.json"
@@ -173,10 +193,12 @@ if(TARGET sbmpc_cli)
 endif()
 sbmpc_add_test(test_kinematic3d CORE test_kinematic3d.cpp)
 
-# The installed package works for a downstream project (find_package(sbmpc CONFIG REQUIRED)).
+# The installed package works for a downstream project: find_package(sbmpc CONFIG REQUIRED)
+# (sbmpc::sbmpc), and COMPONENTS core (sbmpc::core) with FCL unfindable (tests/consumer/run.cmake).
 add_test(NAME package:consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer-test -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
                  "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -P ${CMAKE_SOURCE_DIR}/tests/consumer/run.cmake)
 set_tests_properties(package:consumer PROPERTIES TIMEOUT 600)
@@ -190,3 +212,4 @@ endif()
 sbmpc_add_test(test_nps_planning test_nps_planning.cpp)
 sbmpc_add_test(test_heightmap test_heightmap.cpp alloc_counter.cpp)
 sbmpc_add_test(test_sec_4_2 test_sec_4_2.cpp)
+sbmpc_add_test(test_model_contract CORE test_model_contract.cpp)

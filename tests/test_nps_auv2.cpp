@@ -467,7 +467,7 @@ TEST_CASE("decoupled model: straight run reaches u0 at n0 (closed form of eq. 2.
   CHECK(std::abs(model.derivative(straight_run(p.n0), in)[0]) <= 1e-15);
   // Any other n: steady speed 1.2566e-3 n, as in the full model.
   const State steady = straight_run(600);
-  CHECK(std::abs(model.derivative(steady, input(0, 0, 0, 0, 600)).head<6>().maxCoeff()) <= 1e-15);
+  CHECK(model.derivative(steady, input(0, 0, 0, 0, 600)).head<6>().cwiseAbs().maxCoeff() <= 1e-15);
   // Straight and level, the position advances at u along psi.
   State h = steady;
   h[11] = 0.5;

@@ -377,3 +377,29 @@ TEST_CASE("plan: a shipped Table 4.3 scenario, replayed by simulate", "[io][plan
   CHECK(sim.simulation->goal_reached);
   CHECK(sim.path_length == Approx(r.path_length).epsilon(1e-12));
 }
+
+TEST_CASE("plan: a scenario's world is built once and planning builds no FCL geometry", "[io][plan][fcl]") {
+  // Spheres (sec. 4.2.4), a box and a polygon (cli/open_water) and terrain: the
+  // parser builds the World once and planning uses its fast path only, so no
+  // FCL object is made (World::fcl_objects_built()).
+  const fs::path data(SBMPC_DATA_DIR);
+  for (const fs::path& file : {data / "scenarios/sec-4.2.4/000.json", data / "scenarios/terrain/cliff_terrain.json",
+                              data / "cli/open_water.json"}) {
+    INFO(file);
+    io::Scenario s = io::load_scenario(file);
+    if (s.model() == Kinematic2D::name) {  // add a non-convex polygon (ear clipping is FCL's only)
+      auto typed = s.as<Kinematic2D>();
+      typed.info.obstacles.push_back(sbmpc::collision::Polygon{
+          {{30.0, 30.0}, {34.0, 30.0}, {34.0, 34.0}, {32.0, 31.0}, {30.0, 34.0}}, 0.0, 0.0});
+      s = io::make_scenario(std::move(typed));
+    }
+    std::visit([](auto& t) { t.settings.max_expansions = 300; }, s.variant());  // budget in expansions
+    CHECK(s.world().size() == s.info().obstacles.size());
+    const io::Result r = io::plan_scenario(s);
+    CHECK(r.expansions > 0);
+    CHECK(s.world().fcl_objects_built() == 0);
+    // The reference path builds them on its first query (the counter is live).
+    (void)s.world().point_free_fcl(Eigen::Vector3d(-100.0, -100.0, -100.0));
+    CHECK(s.world().fcl_objects_built() > 0);
+  }
+}

@@ -4,12 +4,18 @@
 #include "brute_force_balls.hpp"
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
+#include <sbmpc/models/kinematic3d.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <numbers>
 #include <queue>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace sbmpc_test {
@@ -183,6 +189,43 @@ TEST_CASE("SBMPO cost equals Dijkstra's on the same explicit graph", "[search][o
     check_plan_executable(m, world, plan, pr, s);
     check_one_node_per_cell(planner, m);
   }
+}
+
+TEST_CASE("weighted search stays within the h_weight / g_weight bound", "[search][oracle][weighted]") {
+  // f = g_weight g + h_weight h is weighted A* with heuristic weight
+  // eps = h_weight / g_weight (Table 4.2: 0.8 g + h, eps = 1.25): the plan costs
+  // at most eps times the cheapest path of the graph (Dijkstra), and with these
+  // seeds it is sometimes strictly worse, so the search is not optimal.
+  const LatticeModel m;
+  const double g_weight = GENERATE(0.8, 0.5);
+  const double eps = 1.0 / g_weight;
+  int worse = 0, solved = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    INFO("seed " << seed << " g_weight " << g_weight);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 14, 3.0, 27.0, 0.5, 2.5);
+    auto s = lattice_settings(12, 3);
+    s.g_weight = g_weight;
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
+    sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
+    std::uniform_int_distribution<int> c(0, 30);
+    pr.start = Vec<2>(c(rng), 0);
+    pr.goal = {Vec<2>(c(rng), 30), 1.0};
+    if (!world.point_free(pr.start)) continue;
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    const auto plan = planner.plan(pr);
+    const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, 3, pr.state_bounds);
+    if (std::isinf(oracle)) continue;
+    REQUIRE(plan.status == sbmpc::PlanStatus::success);
+    ++solved;
+    CHECK(plan.cost >= oracle * (1.0 - 1e-12));
+    CHECK(plan.cost <= eps * oracle * (1.0 + 1e-12));
+    if (plan.cost > oracle * (1.0 + 1e-9)) ++worse;
+  }
+  INFO("solved " << solved << ", strictly worse than Dijkstra " << worse);
+  CHECK(solved >= 20);
+  CHECK(worse > 0);  // the bound is not optimality
 }
 
 TEST_CASE("time and control-effort costs are optimal against Dijkstra", "[search][oracle][cost]") {
@@ -394,6 +437,7 @@ TEST_CASE("incremental replanning equals a from-scratch search", "[search][incre
 
 TEST_CASE("incremental replanning keeps 2-D kinematic plans executable", "[search][incremental]") {
   const sbmpc::models::Kinematic2D m;
+  int repaired = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
     INFO("seed " << seed);
     std::mt19937 rng(seed);
@@ -407,13 +451,237 @@ TEST_CASE("incremental replanning keeps 2-D kinematic plans executable", "[searc
     pr.state_bounds = m.default_state_bounds();
     pr.input_bounds = m.default_input_bounds();
     auto plan = planner.plan(pr);
-    if (plan.status != sbmpc::PlanStatus::success) continue;
+    check_plan_executable(m, world, plan, pr, s);  // every seed's first plan succeeds
     const Vec<3> mid = plan.trajectory[plan.trajectory.size() / 2].state;
     world.balls.push_back({mid.head<2>(), 0.8});
     planner.on_world_changed({mid.head<2>().array() - 0.8, mid.head<2>().array() + 0.8}, 2.5);
     plan = planner.replan();
-    if (plan.status == sbmpc::PlanStatus::success) check_plan_executable(m, world, plan, pr, s);
+    REQUIRE(planner.check_invariants() == "");
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> fresh_planner(m, world, s);
+    const auto fresh = fresh_planner.plan(pr);
+    INFO("repaired " << sbmpc::to_string(plan.status) << ", fresh " << sbmpc::to_string(fresh.status));
+    if (fresh.status == sbmpc::PlanStatus::success) REQUIRE(plan.status == sbmpc::PlanStatus::success);
+    if (plan.status == sbmpc::PlanStatus::success) {
+      check_plan_executable(m, world, plan, pr, s);
+      ++repaired;
+    }
   }
+  CHECK(repaired >= 9);
+}
+
+namespace {
+
+/// Counters summed over a randomized incremental run.
+struct IncrementalTally {
+  std::size_t generations = 0, state_changes = 0, edges_removed = 0, dormant_woken = 0;
+  int replans = 0, fresh_successes = 0, verified = 0, plain_compared = 0;
+  int extra_budgets = 0;  ///< replan() calls continuing a repair stopped by max_expansions
+  int diverged = 0;       ///< repairs finding no path where a fresh search (on a different graph) succeeds
+  int undecided = 0;      ///< repairs still at the budget after the extra ones where a fresh search succeeds
+  double worst_ratio = 0.0;  ///< repaired cost / fresh cost with g_weight == h_weight == 1
+};
+
+template <class Stats>
+void tally(IncrementalTally& t, const Stats& now, const Stats& before = {}) {
+  t.generations += now.generations - before.generations;
+  t.state_changes += now.state_changes - before.state_changes;
+  t.edges_removed += now.edges_removed - before.edges_removed;
+  t.dormant_woken += now.dormant_woken - before.dormant_woken;
+}
+
+/// One seed: plan, then `steps` world changes (balls added onto the current path,
+/// balls next to it removed), each applied with on_world_changed() + replan().
+/// check_invariants() after every call; every repaired plan verified independently
+/// (replay, bounds, guard, brute-force collision along every segment, goal); the
+/// repaired plan succeeds wherever a fresh search on the same world succeeds.
+template <class M>
+void incremental_run(const M& m, const sbmpc::Settings<M::state_dim>& s, const sbmpc::Problem<M>& pr,
+                     BruteForceBalls<M::position_dim> world, std::mt19937& rng, int steps, double reach,
+                     IncrementalTally& t) {
+  constexpr int P = M::position_dim;
+  using W = BruteForceBalls<P>;
+  using Planner = sbmpc::Sbmpo<M, W>;
+  const bool plain = s.g_weight == 1.0 && s.h_weight == 1.0;
+  Planner planner(m, world, s);
+  auto plan = planner.plan(pr);
+  REQUIRE(planner.check_invariants() == "");
+  tally(t, planner.stats());
+  const Vec<P> start = m.position(pr.start);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  bool undo = false;
+  for (int step = 0; step < steps; ++step) {
+    INFO("step " << step << ", " << world.balls.size() << " balls");
+    Eigen::AlignedBox<double, P> region;
+    bool added = false;
+    if ((step % 3 == 2 || undo) && !world.balls.empty()) {
+      // Remove the ball nearest to the current path (the one it detours around), or
+      // the one just added when it left no path a fresh search finds.
+      std::size_t k = undo ? world.balls.size() - 1 : static_cast<std::size_t>(rng() % world.balls.size());
+      if (!undo && plan.status == sbmpc::PlanStatus::success) {
+        double best = sbmpc::infinity;
+        for (std::size_t b = 0; b < world.balls.size(); ++b)
+          for (const auto& pt : plan.trajectory) {
+            const double d = (m.position(pt.state) - world.balls[b].c).norm() - world.balls[b].r;
+            if (d < best) best = d, k = b;
+          }
+      }
+      const auto gone = world.balls[k];
+      world.balls.erase(world.balls.begin() + static_cast<long>(k));
+      region = {gone.c.array() - gone.r, gone.c.array() + gone.r};
+      UNSCOPED_INFO("step " << step << ": removed a ball at " << gone.c.transpose());
+    } else {
+      // Add a ball onto the current path (anywhere between start and goal without one),
+      // clear of the start and of the goal region (a ball hugging the goal makes the goal
+      // approach a matter of which heading first reached its cells).
+      const double r = 0.25 + 0.4 * unit(rng);
+      auto clear = [&](const Vec<P>& p) {
+        return (p - start).norm() > r + 1.0 && (p - pr.goal.position).norm() > r + pr.goal.radius + 1.5;
+      };
+      std::vector<Vec<P>> on_path;
+      if (plan.status == sbmpc::PlanStatus::success)
+        for (const auto& pt : plan.trajectory)
+          if (clear(m.position(pt.state))) on_path.push_back(m.position(pt.state));
+      Vec<P> c = start + unit(rng) * (pr.goal.position - start);
+      if (!on_path.empty()) c = on_path[rng() % on_path.size()];
+      if (!clear(c)) continue;
+      world.balls.push_back({c, r});
+      region = {c.array() - r, c.array() + r};
+      added = true;
+      UNSCOPED_INFO("step " << step << ": added a ball at " << c.transpose() << " r " << r);
+    }
+    const auto before = planner.stats();
+    planner.on_world_changed(region, reach);
+    REQUIRE(planner.check_invariants() == "");
+    tally(t, planner.stats(), before);  // replan() resets the counters: keep what the repair did
+    plan = planner.replan();
+    REQUIRE(planner.check_invariants() == "");
+    tally(t, planner.stats());
+    ++t.replans;
+    Planner fresh_planner(m, world, s);
+    const auto fresh = fresh_planner.plan(pr);
+    undo = added && fresh.status != sbmpc::PlanStatus::success;
+    if (fresh.status == sbmpc::PlanStatus::success) {
+      ++t.fresh_successes;
+      // A repair may need more expansions than a fresh search (a change near the start
+      // re-derives most of the graph): replan() continues where the budget stopped it.
+      for (int extra = 0; extra < 1 && plan.status == sbmpc::PlanStatus::limit_reached; ++extra) {
+        plan = planner.replan();
+        REQUIRE(planner.check_invariants() == "");
+        ++t.extra_budgets;
+      }
+      if (plan.status == sbmpc::PlanStatus::limit_reached) {
+        // LPA* repairs of a graph grown by a search that hit its budget can cost many
+        // times a fresh search; not a wrong answer, but this seed's graph is spent.
+        ++t.undecided;
+        UNSCOPED_INFO("step " << step << ": repair still at the budget where a fresh search succeeds");
+        break;
+      }
+    }
+    INFO("repaired: " << sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions; fresh: "
+                      << sbmpc::to_string(fresh.status) << " after " << fresh.expansions);
+    if (fresh.status == sbmpc::PlanStatus::success && plan.status != sbmpc::PlanStatus::success) {
+      // Beyond the lattice the repaired and the fresh graphs differ: a cell's state depends on
+      // the path that first reached it, so even a fresh search is not monotone in the world
+      // (an added obstacle can turn no_path into success). A failure is a bug exactly when the
+      // repaired graph holds every node state of the fresh plan: then the fresh plan's edges
+      // are all in it (out-edges start at the nodes' states) and LPA* must find a path.
+      bool contained = true;
+      for (std::size_t k = 1; contained && k + 1 < fresh.node_states.size(); ++k) {
+        const auto v = planner.node_at(fresh.node_states[k]);
+        contained = v && planner.node_state(*v) == fresh.node_states[k];
+      }
+      INFO("the repaired graph holds every node state of the fresh plan: " << contained);
+      REQUIRE_FALSE(contained);  // else a silent failure of the repair
+      if (plan.status == sbmpc::PlanStatus::no_path) ++t.diverged;
+      UNSCOPED_INFO("step " << step << ": repaired " << sbmpc::to_string(plan.status)
+                            << " where the fresh search (on a different graph) succeeds");
+    }
+    if (plan.status != sbmpc::PlanStatus::success) continue;
+    REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+    check_plan_executable(m, world, plan, pr, s);
+    ++t.verified;
+    if (plain && fresh.status == sbmpc::PlanStatus::success) {
+      // Beyond the lattice the graphs differ (states depend on the path that reached a
+      // cell), so no equality: report the ratio.
+      const double ratio = plan.cost / fresh.cost;
+      UNSCOPED_INFO("step " << step << ": repaired / fresh cost " << ratio);
+      t.worst_ratio = std::max(t.worst_ratio, ratio);
+      ++t.plain_compared;
+    }
+  }
+}
+
+std::string report(const IncrementalTally& t) {
+  std::ostringstream o;
+  o << t.replans << " replans, " << t.verified << " verified, " << t.fresh_successes << " fresh successes, "
+    << t.diverged << " no_path on a diverged graph, " << t.undecided << " undecided, " << t.extra_budgets
+    << " extra budgets; " << t.generations
+    << " generations, " << t.state_changes << " state changes, " << t.edges_removed << " edges removed, "
+    << t.dormant_woken << " dormant edges woken; worst repaired / fresh cost (g = h = 1, " << t.plain_compared
+    << " compared) " << t.worst_ratio;
+  return o.str();
+}
+
+}  // namespace
+
+TEST_CASE("randomized incremental repairs keep the invariants and match fresh searches (2-D kinematic)",
+          "[search][incremental][random]") {
+  const sbmpc::models::Kinematic2D m;
+  IncrementalTally t;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    Circles world = random_circles(rng, 6, 1.5, 6.5, 0.3, 0.8);
+    sbmpc::Settings<3> s;  // Table 4.2: f = 0.8 g + h; every other seed plain LPA* (g + h)
+    if (seed % 2 == 0) s.g_weight = 1.0;
+    s.max_expansions = 3000;
+    s.time_limit = 0.0;
+    const auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng)),
+                                           sbmpc::Goal<2>{Vec<2>(8, 7), 0.5});
+    if (!world.point_free(pr.start.head<2>())) continue;
+    incremental_run(m, s, pr, world, rng, 5, 2.5, t);
+  }
+  INFO(report(t));
+  CHECK(t.replans >= 50);
+  CHECK(t.verified >= 42);
+  // Empirical regression guard on these fixed seeds, not a bound the algorithm promises
+  // (beyond the lattice the graphs differ): 1.05 today; 1.35 when drain_pending does not
+  // wake dormant in-edges.
+  CHECK(t.worst_ratio < 1.2);
+  CHECK(t.diverged * 10 <= t.fresh_successes);
+  CHECK(t.state_changes > 0);
+  CHECK(t.edges_removed > 0);
+  CHECK(t.dormant_woken > 0);
+}
+
+TEST_CASE("randomized incremental repairs keep the invariants and match fresh searches (3-D kinematic)",
+          "[search][incremental][random]") {
+  const sbmpc::models::Kinematic3D m;
+  IncrementalTally t;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(100 + seed);
+    std::uniform_real_distribution<double> xy(1.5, 4.0), z(-11.5, -9.5), r(0.3, 0.7);
+    BruteForceBalls<3> world;
+    for (int i = 0; i < 4; ++i) world.balls.push_back({Vec<3>(xy(rng), xy(rng), z(rng)), r(rng)});
+    auto s = sbmpc::default_settings(m);  // B = 25; a coarse grid keeps the graphs small
+    s.grid_resolution = m.grid_resolution(0.5);
+    s.g_weight = seed % 2 == 0 ? 1.0 : 0.8;
+    s.max_expansions = 2000;
+    s.time_limit = 0.0;
+    Vec<6> start;
+    start << 0, 0, -10, 0, 0, std::atan2(5.0, 5.0);
+    const auto pr = sbmpc::default_problem(m, start, sbmpc::Goal<3>{Vec<3>(5, 5, -10.5), 0.5});
+    if (!world.point_free(start.head<3>())) continue;
+    incremental_run(m, s, pr, world, rng, 4, 2.5, t);
+  }
+  INFO(report(t));
+  CHECK(t.replans >= 20);
+  CHECK(t.verified >= 15);
+  CHECK(t.diverged * 10 <= t.fresh_successes);
+  CHECK(t.state_changes > 0);
+  CHECK(t.edges_removed > 0);
+  CHECK(t.dormant_woken > 0);
 }
 
 TEST_CASE("a warm plan() allocates nothing per expansion", "[search][alloc]") {
@@ -435,4 +703,153 @@ TEST_CASE("a warm plan() allocates nothing per expansion", "[search][alloc]") {
   INFO("expansions " << plan.expansions << ", allocations " << during);
   CHECK(plan.expansions > 20);
   CHECK(during <= 3);  // only the result's path, controls and trajectory vectors
+}
+
+// ---- One targeted test per collision rule: an obstacle only one kind of step can hit ----
+
+namespace {
+
+using K2 = sbmpc::models::Kinematic2D;
+
+/// The shortest 2-D kinematic plan with no obstacles (Table 4.2).
+sbmpc::Plan<3, 2> free_plan(const sbmpc::Problem<K2>& pr, const sbmpc::Settings<3>& s) {
+  const K2 m;
+  const sbmpc::FreeSpace none;
+  sbmpc::Sbmpo<K2, sbmpc::FreeSpace> planner(m, none, s);
+  auto plan = planner.plan(pr);
+  REQUIRE(plan.status == sbmpc::PlanStatus::success);
+  return plan;
+}
+
+/// Indices i of the segments trajectory[i-1] -> trajectory[i] that `world` blocks.
+template <class W>
+std::vector<std::size_t> blocked_segments(const W& world, const sbmpc::Plan<3, 2>& plan) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 1; i < plan.trajectory.size(); ++i)
+    if (!world.segment_free(Vec<2>(plan.trajectory[i - 1].state.head<2>()), Vec<2>(plan.trajectory[i].state.head<2>())))
+      out.push_back(i);
+  return out;
+}
+
+/// Brute-force yawed rectangles with exact geometry: a segment touches a rectangle when
+/// an endpoint is inside it or the segment meets one of its four edges (segment-segment
+/// distance 0 by orientation tests, no sampling).
+struct YawedRects {
+  struct Rect {
+    Vec<2> c;
+    Vec<2> half;
+    double yaw;
+  };
+  std::vector<Rect> rects;
+  [[nodiscard]] static Vec<2> corner(const Rect& r, double sx, double sy) {
+    const double c = std::cos(r.yaw), s = std::sin(r.yaw);
+    const double x = sx * r.half.x(), y = sy * r.half.y();
+    return r.c + Vec<2>(c * x - s * y, s * x + c * y);
+  }
+  [[nodiscard]] static bool inside(const Rect& r, const Vec<2>& p) {
+    const double c = std::cos(r.yaw), s = std::sin(r.yaw);
+    const Vec<2> d = p - r.c;
+    return std::abs(c * d.x() + s * d.y()) <= r.half.x() && std::abs(-s * d.x() + c * d.y()) <= r.half.y();
+  }
+  [[nodiscard]] static double cross(const Vec<2>& o, const Vec<2>& a, const Vec<2>& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  }
+  /// Exact segment-segment distance: 0 when they intersect (orientation tests), else the
+  /// smallest endpoint-to-segment distance.
+  [[nodiscard]] static double seg_seg(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c, const Vec<2>& d) {
+    const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0.0;
+    return std::min({BruteForceBalls<2>::seg_dist(c, d, a), BruteForceBalls<2>::seg_dist(c, d, b),
+                     BruteForceBalls<2>::seg_dist(a, b, c), BruteForceBalls<2>::seg_dist(a, b, d)});
+  }
+  [[nodiscard]] bool point_free(const Vec<2>& p) const {
+    for (const auto& r : rects)
+      if (inside(r, p)) return false;
+    return true;
+  }
+  [[nodiscard]] bool segment_free(const Vec<2>& a, const Vec<2>& b) const {
+    for (const auto& r : rects) {
+      if (inside(r, a) || inside(r, b)) return false;
+      const Vec<2> k[4] = {corner(r, 1, 1), corner(r, -1, 1), corner(r, -1, -1), corner(r, 1, -1)};
+      for (int e = 0; e < 4; ++e)
+        if (seg_seg(a, b, k[e], k[(e + 1) % 4]) <= 0.0) return false;
+    }
+    return true;
+  }
+};
+static_assert(sbmpc::CollisionChecker<YawedRects, 2>);
+
+}  // namespace
+
+TEST_CASE("collision rule: the step that enters the goal region is segment-checked", "[search][collision]") {
+  const K2 m;
+  sbmpc::Settings<3> s;  // Table 4.2: steps of at most 2 m/s * 0.1 s = 0.2 m
+  s.time_limit = 0.0;
+  auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0), sbmpc::Goal<2>{Vec<2>(4, 1), 0.5});
+  pr.input_bounds.min[0] = 1.5;  // steps of 0.15 to 0.2 m: a goal-entering step goes deep
+  // A core inside the goal ball: a step with both ends outside the goal (|p - c| > 0.5)
+  // and length <= 0.2 stays farther than sqrt(0.5^2 - 0.1^2) = 0.4899 from the centre,
+  // so only a goal-entering step can touch a core of radius 0.485.
+  Circles world;
+  world.balls.push_back({pr.goal.position, 0.485});
+  const auto straight = free_plan(pr, s);
+  const auto hit = blocked_segments(world, straight);
+  REQUIRE(hit.size() == 1);
+  REQUIRE(hit.front() == straight.trajectory.size() - 1);  // the free-space path enters through it
+  sbmpc::Sbmpo<K2, Circles> planner(m, world, s);
+  const auto plan = planner.plan(pr);
+  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
+  check_plan_executable(m, world, plan, pr, s);  // brute force along every segment, the last one included
+  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+}
+
+TEST_CASE("collision rule: the first step from the start is segment-checked", "[search][collision]") {
+  const K2 m;
+  sbmpc::Settings<3> s;
+  s.time_limit = 0.0;
+  const auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0), sbmpc::Goal<2>{Vec<2>(4, 0), 0.5});
+  // Just ahead of the start, 3 mm right of the initial heading: the free-space path's
+  // first step (0 -> 0.175 m, nearly straight) crosses it, no later step comes back;
+  // slow, sharply turning first edges pass it on the left (8 mm off at x = 0.1).
+  Circles world;
+  world.balls.push_back({Vec<2>(0.1, -0.003), 0.0035});
+  REQUIRE(world.point_free(pr.start.head<2>()));
+  const auto straight = free_plan(pr, s);
+  const auto hit = blocked_segments(world, straight);
+  REQUIRE(hit.size() == 1);
+  REQUIRE(hit.front() == 1);
+  sbmpc::Sbmpo<K2, Circles> planner(m, world, s);
+  const auto plan = planner.plan(pr);
+  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
+  check_plan_executable(m, world, plan, pr, s);
+  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+}
+
+TEST_CASE("collision rule: a step grazing a yawed box corner is blocked (exact geometry)", "[search][collision]") {
+  const K2 m;
+  sbmpc::Settings<3> s;
+  s.time_limit = 0.0;
+  const auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0.3), sbmpc::Goal<2>{Vec<2>(5, 3), 0.5});
+  const auto straight = free_plan(pr, s);
+  // A square's corner poking 1 cm across the middle of one step of the free-space path,
+  // both of that step's ends outside the square; the square lies off to one side.
+  const std::size_t i = straight.trajectory.size() / 2;
+  const Vec<2> a = straight.trajectory[i - 1].state.head<2>(), b = straight.trajectory[i].state.head<2>();
+  const Vec<2> dir = (b - a).normalized(), n(-dir.y(), dir.x());
+  const double h = 0.3, eps = 0.01;
+  const Vec<2> tip = 0.5 * (a + b) - eps * n;
+  YawedRects world;
+  world.rects.push_back({tip + n * (h * std::sqrt(2.0)), Vec<2>(h, h), std::atan2(n.y(), n.x()) - std::numbers::pi / 4});
+  REQUIRE(YawedRects::inside(world.rects[0], tip + 1e-9 * n));  // the corner is where intended
+  REQUIRE(world.point_free(a));
+  REQUIRE(world.point_free(b));
+  const auto hit = blocked_segments(world, straight);
+  REQUIRE(hit.size() == 1);
+  REQUIRE(hit.front() == i);  // only that step, and only through its interior
+  for (const auto& pt : straight.trajectory) REQUIRE(world.point_free(Vec<2>(pt.state.head<2>())));
+  sbmpc::Sbmpo<K2, YawedRects> planner(m, world, s);
+  const auto plan = planner.plan(pr);
+  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
+  check_plan_executable(m, world, plan, pr, s);
+  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
 }

@@ -72,9 +72,22 @@ TEST_CASE("sec 4.2.4: public scenario files plan and verify", "[sec42][kinematic
     Planner planner(m, world, c.settings);
     const Plan again = planner.plan(c.problem);
     const Plan third = planner.plan(c.problem);
-    REQUIRE(again.controls.size() == plan.controls.size());
-    REQUIRE(third.trajectory.size() == plan.trajectory.size());
-    CHECK(third.trajectory.back().state == plan.trajectory.back().state);
+    for (const Plan* p : {&again, &third}) {  // every control and every state, bit for bit
+      REQUIRE(p->status == plan.status);
+      REQUIRE(p->cost == plan.cost);
+      REQUIRE(p->controls.size() == plan.controls.size());
+      for (std::size_t k = 0; k < plan.controls.size(); ++k) {
+        REQUIRE(p->controls[k].t == plan.controls[k].t);
+        REQUIRE(p->controls[k].duration == plan.controls[k].duration);
+        REQUIRE(p->controls[k].input == plan.controls[k].input);
+      }
+      REQUIRE(p->trajectory.size() == plan.trajectory.size());
+      for (std::size_t i = 0; i < plan.trajectory.size(); ++i) {
+        REQUIRE(p->trajectory[i].t == plan.trajectory[i].t);
+        REQUIRE(p->trajectory[i].state == plan.trajectory[i].state);
+      }
+      REQUIRE(p->node_states == plan.node_states);
+    }
   }
 }
 

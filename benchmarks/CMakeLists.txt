@@ -18,11 +18,22 @@ target_link_libraries(compare_sec_4_1 PRIVATE sbmpc_baselines $<TARGET_NAME_IF_E
 target_compile_definitions(compare_sec_4_1 PRIVATE SBMPC_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
                            SBMPC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(SBMPC_BUILD_TESTS)
-  # Smoke run: every built method on two scenarios of each family, generated and read back.
+  # Smoke run: every built method on two scenarios of each family, generated and read back;
+  # fails unless each method solves as many as listed (--expect FAMILY.METHOD=N). The methods
+  # that stop on a wall-clock limit without a solution (OMPL SST on table-4.4: no path in 2 s)
+  # are left out, their count depends on the machine's load.
+  set(_cmp_expect --expect table-4.3.sbmpc=2,table-4.4.sbmpc=2)
+  if(SBMPC_HAVE_NMPC)
+    list(APPEND _cmp_expect --expect table-4.3.mpc_sq=1,table-4.3.mpc_ga1=1,table-4.3.mpc_ga2=2
+         --expect table-4.4.mpc_sq=0,table-4.4.mpc_ga1=0,table-4.4.mpc_ga2=1)
+  endif()
+  if(SBMPC_HAVE_OMPL)
+    list(APPEND _cmp_expect --expect table-4.3.sst=2,table-4.3.rrt=2,table-4.3.kpiece1=2
+         --expect table-4.4.rrt=2,table-4.4.kpiece1=2)
+  endif()
   add_test(NAME compare_sec_4_1:smoke
            COMMAND compare_sec_4_1 --count 2 --ompl-time-limit 2 --generate ${CMAKE_CURRENT_BINARY_DIR}/cmp_gen
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/cmp_out --no-plot)
-  set_tests_properties(compare_sec_4_1:smoke PROPERTIES PASS_REGULAR_EXPRESSION "Table 4.4.*success rate")
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/cmp_out --no-plot ${_cmp_expect})
   add_test(NAME compare_sec_4_1:bad_argument COMMAND compare_sec_4_1 --count zero)
   set_tests_properties(compare_sec_4_1:bad_argument PROPERTIES WILL_FAIL ON)
 endif()

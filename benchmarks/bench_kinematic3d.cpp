@@ -1,6 +1,6 @@
 // 3-D kinematic planning benchmarks (section 4.2 of Caldwell 2011):
 //  - BM_PlanSec424: the 100 public 4.2.4 scenario files with their own settings
-//    (B = 25, grid 0.1 m, f = 0.8 g + h), a fresh planner each as the CLI does:
+//    (B = 25, grid 0.1 m, f = 0.8 g + h), one planner rebound to each as `sbmpc batch` does:
 //    median / mean / p90 / worst plan time, success, expansions per second.
 //    Target: median under 20 ms (dissertation: 0.15 s median, 0.43 s mean).
 //  - BM_PlanSec424_GPlusH: the same with f = g + h (slow: about a minute per
@@ -15,8 +15,8 @@
 #include "bench_common.hpp"
 
 #include <algorithm>
-#include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -26,34 +26,38 @@ namespace {
 
 using namespace sbmpc_examples::sec42;
 
-struct Loaded {
-  Case c;
-  std::unique_ptr<World> world;
-};
-
-const std::vector<Loaded>& sec424() {
-  static const std::vector<Loaded> cases = [] {
-    std::vector<Loaded> out;
+/// The sec-4.2.4 files as the parser typed them (wall-clock limit off, as load_case()).
+const std::vector<sbmpc::io::TypedScenario<Model>>& sec424() {
+  static const std::vector<sbmpc::io::TypedScenario<Model>> cases = [] {
+    std::vector<sbmpc::io::TypedScenario<Model>> out;
     for (const auto& f : sec424_files()) {
-      Loaded l{load_case(f), nullptr};
-      l.world = std::make_unique<World>(make_world(l.c));
-      out.push_back(std::move(l));
+      out.push_back(sbmpc::io::load_scenario(f).as<Model>());
+      out.back().settings.time_limit = 0.0;
     }
     return out;
   }();
   return cases;
 }
 
+/// Every iteration plans all 100 files with one planner rebound to each (as `sbmpc batch` per thread).
 void plan_family(benchmark::State& state, double g_weight) {
   const auto& cases = sec424();
-  const Model model;
   sbmpc_bench::FamilyTimes times(cases.size());
+  std::vector<sbmpc::Settings<6>> settings;  // each file's, with the g_weight override
+  settings.reserve(cases.size());
+  for (const auto& c : cases) {
+    settings.push_back(c.settings);
+    if (g_weight > 0) settings.back().g_weight = g_weight;
+  }
+  std::optional<Planner> planner;
   for (auto _ : state) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
-      sbmpc::Settings<6> s = cases[i].c.settings;
-      if (g_weight > 0) s.g_weight = g_weight;
-      Planner planner(model, *cases[i].world, s);
-      const Plan plan = planner.plan(cases[i].c.problem);
+      const auto& s = settings[i];
+      if (planner)
+        planner->bind(cases[i].model, *cases[i].world, s);
+      else
+        planner.emplace(cases[i].model, *cases[i].world, s);
+      const Plan plan = planner->plan(cases[i].problem);
       benchmark::DoNotOptimize(plan.cost);
       times.add(i, plan);
     }

@@ -13,10 +13,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
 #include <numeric>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
+#include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/nps_auv2_decoupled.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
@@ -28,36 +28,21 @@ using sbmpc::Vec;
 namespace io = sbmpc::io;
 namespace col = sbmpc::collision;
 
+/// A scenario file as the parser typed it (model, problem, Table 4.7 settings, world).
 template <class M>
-struct Case {
-  io::Scenario scenario;
-  std::unique_ptr<col::World> world;
-  typename sbmpc::Sbmpo<M, col::World>::Problem problem;
-  sbmpc::Settings<12> settings;
-};
+using Case = io::TypedScenario<M>;
 
 template <class M>
 const std::vector<Case<M>>& family(const char* dir) {
   static const std::vector<Case<M>> cases = [dir] {
-    const M model;
     std::vector<Case<M>> out;
     std::vector<std::filesystem::path> files;
     for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(SBMPC_DATA_DIR) / "scenarios" / dir))
       if (e.path().extension() == ".json") files.push_back(e.path());
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
-      Case<M> c;
-      c.scenario = io::load_scenario(f);
-      c.world = std::make_unique<col::World>(c.scenario.make_world());
-      c.problem.start = io::to_vec<12>(c.scenario.start);
-      c.problem.goal = {io::to_vec<3>(c.scenario.goal_position), c.scenario.goal_radius};
-      c.problem.state_bounds = io::to_bounds<12>(c.scenario.state_bounds);
-      c.problem.input_bounds = model.sampling_bounds(io::to_bounds<5>(c.scenario.input_bounds));
-      c.settings = io::to_settings<12>(c.scenario.settings);
-      if (c.scenario.planner.grid_resolution && c.scenario.planner.grid_resolution->size() == 1)
-        c.settings.grid_resolution = model.grid_resolution((*c.scenario.planner.grid_resolution)[0]);
-      c.settings.time_limit = 0.0;  // the expansion budget (200000) bounds every plan
-      out.push_back(std::move(c));
+      out.push_back(io::load_scenario(f).as<M>());
+      out.back().settings.time_limit = 0.0;  // the expansion budget (200000) bounds every plan
     }
     return out;
   }();
@@ -120,16 +105,13 @@ struct TimedWorld {
 template <class M>
 void plan_family(benchmark::State& state, const char* dir) {
   const auto& cases = family<M>(dir);
-  const M model;
-  std::vector<std::unique_ptr<sbmpc::Sbmpo<M, col::World>>> planners;
-  for (const auto& c : cases)
-    planners.push_back(std::make_unique<sbmpc::Sbmpo<M, col::World>>(model, *c.world, c.settings));
+  io::ScenarioPlanner planner;  // one workspace rebound to every scenario, as `sbmpc batch` per thread
   std::vector<double> ms, expansions;
   double total_s = 0.0, total_expansions = 0.0;
   int successes = 0, plans = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
-      const auto plan = planners[i]->plan(cases[i].problem);
+      const auto plan = planner.plan_plan(cases[i]);
       benchmark::DoNotOptimize(plan.cost);
       ms.push_back(1e3 * plan.planning_time_s);
       expansions.push_back(static_cast<double>(plan.expansions));

@@ -4,6 +4,7 @@
 // time not spent in model integration or collision queries.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
+#include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
 
@@ -45,12 +46,8 @@ struct RecordingWorld {
   }
 };
 
-struct Case {
-  sbmpc::io::Scenario scenario;
-  std::unique_ptr<sbmpc::collision::World> world;
-  sbmpc::Sbmpo<Model, sbmpc::collision::World>::Problem problem;
-  sbmpc::Settings<3> settings;
-};
+/// A Table 4.3 file as the parser typed it: model, problem, settings, world.
+using Case = sbmpc::io::TypedScenario<Model>;
 
 const std::vector<Case>& table_4_3() {
   static const std::vector<Case> cases = [] {
@@ -59,17 +56,7 @@ const std::vector<Case>& table_4_3() {
     for (const auto& e : std::filesystem::directory_iterator(SBMPC_DATA_DIR "/scenarios/table-4.3"))
       if (e.path().extension() == ".json") files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-      Case c;
-      c.scenario = sbmpc::io::load_scenario(f);
-      c.world = std::make_unique<sbmpc::collision::World>(c.scenario.make_world());
-      c.problem.start = sbmpc::io::to_vec<3>(c.scenario.start);
-      c.problem.goal = {sbmpc::io::to_vec<2>(c.scenario.goal_position), c.scenario.goal_radius};
-      c.problem.state_bounds = sbmpc::io::to_bounds<3>(c.scenario.state_bounds);
-      c.problem.input_bounds = sbmpc::io::to_bounds<2>(c.scenario.input_bounds);
-      c.settings = sbmpc::io::to_settings<3>(c.scenario.settings);
-      out.push_back(std::move(c));
-    }
+    for (const auto& f : files) out.push_back(sbmpc::io::load_scenario(f).as<Model>());
     return out;
   }();
   return cases;
@@ -77,15 +64,15 @@ const std::vector<Case>& table_4_3() {
 
 using sbmpc_bench::percentile;
 
-/// Every iteration plans all 100 scenarios once (fresh planner each, as the CLI does).
+/// Every iteration plans all 100 scenarios once (one io::ScenarioPlanner rebound
+/// to each, as `sbmpc batch` does per thread).
 void BM_PlanTable43(benchmark::State& state) {
   const auto& cases = table_4_3();
-  const Model model;
   sbmpc_bench::FamilyTimes times(cases.size());
+  sbmpc::io::ScenarioPlanner planner;
   for (auto _ : state) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
-      sbmpc::Sbmpo<Model, sbmpc::collision::World> planner(model, *cases[i].world, cases[i].settings);
-      const auto plan = planner.plan(cases[i].problem);
+      const auto plan = planner.plan_plan(cases[i]);
       benchmark::DoNotOptimize(plan.cost);
       times.add(i, plan);
     }
@@ -104,12 +91,12 @@ void BM_PlannerOverheadTable43(benchmark::State& state) {
   double plan_time = 0.0, model_time = 0.0, query_time = 0.0;
   std::vector<std::pair<Vec<3>, Vec<2>>> calls;
   std::vector<std::pair<Vec<2>, Vec<2>>> queries;
+  sbmpc::io::ScenarioPlanner planner;
   for (auto _ : state) {
     for (const auto& c : cases) {
-      const Model plain;
-      sbmpc::Sbmpo<Model, sbmpc::collision::World> planner(plain, *c.world, c.settings);
+      const Model& plain = c.model;
       std::vector<double> t;
-      for (int k = 0; k < 5; ++k) t.push_back(planner.plan(c.problem).planning_time_s);
+      for (int k = 0; k < 5; ++k) t.push_back(planner.plan_plan(c).planning_time_s);
       plan_time += percentile(t, 0.5);
       calls.clear();
       queries.clear();
@@ -143,8 +130,7 @@ BENCHMARK(BM_PlannerOverheadTable43)->Unit(benchmark::kMillisecond)->Iterations(
 /// Expansion throughput on one mid-difficulty scenario with a warm workspace.
 void BM_ExpansionsWarm(benchmark::State& state) {
   const auto& c = table_4_3()[static_cast<std::size_t>(state.range(0))];
-  const Model model;
-  sbmpc::Sbmpo<Model, sbmpc::collision::World> planner(model, *c.world, c.settings);
+  sbmpc::Sbmpo<Model, sbmpc::collision::World> planner(c.model, *c.world, c.settings);
   std::size_t expansions = 0;
   for (auto _ : state) {
     const auto plan = planner.plan(c.problem);

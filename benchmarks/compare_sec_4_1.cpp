@@ -8,13 +8,18 @@
 // usage: compare_sec_4_1 [--family table-4.3|table-4.4|both] [--scenarios DIR]
 //                        [--count N] [--methods a,b,...] [--ompl-time-limit S]
 //                        [--generate DIR] [--seed S] [--out DIR] [--no-plot]
+//                        [--expect FAMILY.METHOD=N,...]
 //   --scenarios DIR   read DIR/*.json (one family) instead of the vendored public sets
 //   --generate DIR    first write fresh section 4.1.1 / 4.1.2 scenario sets into
 //                     DIR/<family>/NNN.json (seeded by --seed), then read them back
 //   --methods         any of sbmpc, mpc_sq, mpc_ga1, mpc_ga2, sst, rrt, kpiece1
+//   --expect          outcomes the run must reproduce (CTest): FAMILY.METHOD=N, the
+//                     number of scenarios METHOD solves in FAMILY, e.g. table-4.3.sbmpc=2;
+//                     exit status 1, naming each difference, when one differs
 // Writes <out>/<family>_results.json (every run), <out>/<family>_table.md and a
 // path plot of representative scenarios (Figs 4.1-4.3 analogues) as PNG.
 #include "baselines/problem.hpp"
+#include "../examples/common.hpp"
 #ifdef SBMPC_HAVE_NMPC
 #include "baselines/nmpc.hpp"
 #endif
@@ -49,7 +54,7 @@ namespace {
   std::fprintf(stderr,
                "%s\nusage: compare_sec_4_1 [--family table-4.3|table-4.4|both] [--scenarios DIR] [--count N]\n"
                "       [--methods sbmpc,mpc_sq,mpc_ga1,mpc_ga2,sst,rrt,kpiece1] [--ompl-time-limit S]\n"
-               "       [--generate DIR] [--seed S] [--out DIR] [--no-plot]\n",
+               "       [--generate DIR] [--seed S] [--out DIR] [--no-plot] [--expect FAMILY.METHOD=N,...]\n",
                message.c_str());
   std::exit(2);
 }
@@ -79,6 +84,7 @@ struct Options {
   unsigned long seed = 2011;
   fs::path out = "sec_4_1_out";
   bool plot = true;
+  sbmpc::examples::Expectations expect;  ///< --expect FAMILY.METHOD=N
 };
 
 double parse_number(const std::string& flag, const std::string& text) {
@@ -129,6 +135,9 @@ Options parse_args(int argc, char** argv) {
       o.out = value();
     } else if (a == "--no-plot") {
       o.plot = false;
+    } else if (a == "--expect") {
+      const std::string e = value();
+      if (!o.expect.parse(e)) usage_error("--expect: expected FAMILY.METHOD=N[,...] (each key once), got '" + e + "'");
     } else {
       usage_error("unknown argument '" + a + "'");
     }
@@ -153,25 +162,23 @@ void generate_family(const std::string& family, const fs::path& dir, int count, 
       start = Vec<3>(20 * unit(rng), unit(rng), (30 + 120 * unit(rng)) * deg);
       goal = Vec<2>(20 * unit(rng), 19 + unit(rng));
     }
-    std::ostringstream j;
-    j.precision(17);
+    const sbmpc::baselines::Model model;
+    sbmpc::io::TypedScenario<sbmpc::baselines::Model> t;
     char name[64];
     std::snprintf(name, sizeof name, "%s/%03d generated, seed %lu", family.c_str(), k, seed);
-    j << R"({"format":"sbmpc-scenario/1","name":")" << name << R"(","model":"kinematic2d",)"
-      << R"("start":{"state":[)" << start[0] << "," << start[1] << "," << start[2] << "]},"
-      << R"("goal":{"position":[)" << goal[0] << "," << goal[1] << R"(],"radius":0.5},"obstacles":[)";
+    t.info.name = name;
+    t.problem = sbmpc::default_problem(model, start, {goal, 0.5});  // section 4.1.1 bounds
+    t.settings = sbmpc::default_settings(model);                    // Table 4.2
     for (int n = 0; n < 30;) {
       const Vec<2> c(centre(rng), centre(rng));
       const double r = radius(rng);
       if ((c - start.head<2>()).norm() < r + 1.0 || (c - goal).norm() < r + 1.0) continue;
-      j << (n ? "," : "") << R"({"type":"sphere","center":[)" << c[0] << "," << c[1] << R"(],"radius":)" << r << "}";
+      t.info.obstacles.emplace_back(sbmpc::collision::Sphere{Eigen::Vector3d(c[0], c[1], 0.0), r});
       ++n;
     }
-    j << R"(],"planner":{"branching":10,"grid_resolution":0.1,"integration_step":0.1,"control_period":1.0,)"
-      << R"("g_weight":0.8,"h_weight":1.0}})";
     char file[16];
     std::snprintf(file, sizeof file, "%03d.json", k);
-    sbmpc::io::write_scenario(sbmpc::io::parse_scenario(j.str()), dir / file);
+    sbmpc::io::write_scenario(sbmpc::io::make_scenario(std::move(t)), dir / file);
   }
 }
 
@@ -444,7 +451,7 @@ void plot(const fs::path& out, const std::string& family, const std::vector<Meth
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options o = parse_args(argc, argv);
+  Options o = parse_args(argc, argv);
   std::vector<Method> methods = all_methods(o);
 #ifdef SBMPC_HAVE_OMPL
   ompl_seed(o.seed);
@@ -456,6 +463,7 @@ int main(int argc, char** argv) {
   }
   const std::size_t sb = static_cast<std::size_t>(
       std::find_if(methods.begin(), methods.end(), [](const Method& m) { return m.key == "sbmpc"; }) - methods.begin());
+  SbmpcRunner sbmpc_runner;  // one SBMPC planner for every scenario
   std::printf("Section 4.1 comparison; methods:");
   for (const auto& m : methods) std::printf(" %s", m.name.c_str());
   std::printf("\n");
@@ -469,27 +477,21 @@ int main(int argc, char** argv) {
     const auto files = scenario_files(dir, o.count);
     std::vector<Row> rows;
     for (std::size_t i = 0; i < files.size(); ++i) {
-      sbmpc::io::Scenario s;
+      std::optional<sbmpc::io::Scenario> s;
+      Problem2D p;
       try {
-        s = sbmpc::io::load_scenario(files[i]);
+        s.emplace(sbmpc::io::load_scenario(files[i]));
+        p = make_problem(*s, 0);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "%s: %s\n", files[i].c_str(), e.what());
         return 2;
       }
-      const auto world = s.make_world();
       Row row;
       row.file = files[i].string();
       row.runs.resize(methods.size());
-      const SbmpcRun sbmpc = run_sbmpc(s, world);
+      const SbmpcRun sbmpc = sbmpc_runner.run(*s);
       row.runs[sb] = sbmpc.run;
       row.horizon = sbmpc.horizon;
-      Problem2D p;
-      try {
-        p = make_problem(s, world, 0);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: %s\n", files[i].c_str(), e.what());
-        return 2;
-      }
       if (row.horizon == 0) {  // no SBMPC plan: a generous horizon for the NMPC
         row.horizon_from_sbmpc = false;
         row.horizon = static_cast<int>(
@@ -512,8 +514,11 @@ int main(int argc, char** argv) {
       f << t;
     }
     write_results(o.out / (family + "_results.json"), family, methods, rows);
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      o.expect.check(family + "." + methods[m].key,
+                     std::count_if(rows.begin(), rows.end(), [m](const Row& r) { return r.runs[m].success; }));
     if (o.plot) plot(o.out, family, methods, rows);
   }
   std::printf("machine: this one, one thread per method, CPU time (CLOCK_THREAD_CPUTIME_ID)\n");
-  return 0;
+  return o.expect.finish();
 }

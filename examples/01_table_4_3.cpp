@@ -3,12 +3,16 @@
 // obstacles, Table 4.2 parameters (step 0.1 s, control update 1 s, B = 10,
 // grid 0.1 m, f = 0.8 g + h), 100 scenarios, and a Fig. 4.2-like plot.
 //
-// Usage: 01_table_4_3 [--count N] [--seed S] [--out DIR] [--no-plot]
+// Usage: 01_table_4_3 [--count N] [--seed S] [--out DIR] [--no-plot] [--expect successes=N]
 // Prints success rate, mean/median planning time and mean distance beside the
 // dissertation's SBMPC column; every plan is re-verified (replayed from its
-// controls and checked against FCL's exact collision queries).
+// controls and checked against FCL's exact collision queries). Each scenario is
+// an io::TypedScenario (world built by io::make_scenario), planned by one
+// io::ScenarioPlanner. --expect successes=N: exit 1 unless N plans succeed.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
+#include <sbmpc/io/run.hpp>
+#include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
 
 #include <algorithm>
@@ -25,7 +29,7 @@ namespace {
 namespace ex = sbmpc::examples;
 using sbmpc::Vec;
 using Model = sbmpc::models::Kinematic2D;
-using Planner = sbmpc::Sbmpo<Model, sbmpc::collision::World>;
+namespace io = sbmpc::io;
 
 struct Circle {
   double x, y, r;
@@ -52,8 +56,10 @@ int main(int argc, char** argv) {
   unsigned long seed = 2011;
   std::filesystem::path out_dir = "table_4_3_out";
   bool plot = true;
-  ex::Args args("[--count N] [--seed S] [--out DIR] [--no-plot]");
+  ex::Expectations expect;
+  ex::Args args("[--count N] [--seed S] [--out DIR] [--no-plot] [--expect successes=N]");
   args.value("--count", count).value("--seed", seed).value("--out", out_dir).flag("--no-plot", plot, false);
+  expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (count < 1) {
     std::fprintf(stderr, "--count: must be >= 1\n");
@@ -61,13 +67,7 @@ int main(int argc, char** argv) {
   }
 
   const Model model;
-  sbmpc::Settings<3> settings;  // Table 4.2
-  settings.branching = 10;
-  settings.grid_resolution = sbmpc::default_grid_resolution(model, 0.1);  // 0.1 m in x, y
-  settings.integration_step = 0.1;
-  settings.control_period = 1.0;
-  settings.g_weight = 0.8;
-  settings.h_weight = 1.0;
+  const auto settings = sbmpc::default_settings(model);  // Table 4.2: B = 10, grid 0.1 m, T = 0.1 s, 1 s, f = 0.8 g + h
 
   std::mt19937_64 rng(seed);
   std::vector<double> times, lengths, expansions;
@@ -78,24 +78,24 @@ int main(int argc, char** argv) {
     double time_s;
   };
   std::vector<Shown> shown;
+  io::ScenarioPlanner planner;  // one workspace for every scenario
   std::printf("Table 4.3 reproduction: %d scenarios, seed %lu\n", count, seed);
   for (int k = 0; k < count; ++k) {
-    Planner::Problem pr;
-    pr.start = Vec<3>(0.0, 0.0, 0.0);
-    pr.goal = {Vec<2>(20.0, 20.0), 0.5};
-    pr.state_bounds = model.default_state_bounds();
-    pr.input_bounds = model.default_input_bounds();
-    const auto circles = make_obstacles(rng, pr.start.head<2>(), pr.goal.position);
-    sbmpc::collision::World world(2);
-    for (const auto& c : circles) world.add(sbmpc::collision::Sphere{Eigen::Vector3d(c.x, c.y, 0.0), c.r});
-    Planner planner(model, world, settings);
-    const auto plan = planner.plan(pr);
+    io::TypedScenario<Model> t;
+    t.info.name = "table-4.3/" + std::to_string(k);
+    t.problem = sbmpc::default_problem(model, Vec<3>(0.0, 0.0, 0.0), {Vec<2>(20.0, 20.0), 0.5});
+    t.settings = settings;
+    const auto circles = make_obstacles(rng, t.problem.start.head<2>(), t.problem.goal.position);
+    for (const auto& c : circles) t.info.obstacles.emplace_back(sbmpc::collision::Sphere{Eigen::Vector3d(c.x, c.y, 0.0), c.r});
+    const io::Scenario scenario = io::make_scenario(std::move(t));
+    const auto& sc = scenario.as<Model>();
+    const auto plan = planner.plan_plan(sc);
     times.push_back(plan.planning_time_s);
     expansions.push_back(static_cast<double>(plan.expansions));
     if (plan.status == sbmpc::PlanStatus::success) {
       ++successes;
       lengths.push_back(plan.path_length);
-      verified += ex::verify(model, world, pr, settings, plan).empty() ? 1 : 0;
+      verified += ex::verify(sc.model, *sc.world, sc.problem, sc.settings, plan).empty() ? 1 : 0;
       if (shown.size() < 4 && k % std::max(1, count / 4) == 0) {
         Shown s{circles, {}, plan.planning_time_s};
         for (const auto& p : plan.trajectory) s.path.push_back(model.position(p.state));
@@ -131,5 +131,7 @@ int main(int argc, char** argv) {
       f << "]}\n";
     });
   }
-  return verified == successes ? 0 : 1;
+  expect.check("successes", successes);
+  const int outcome = expect.finish();
+  return verified == successes ? outcome : 1;
 }

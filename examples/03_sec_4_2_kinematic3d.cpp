@@ -11,7 +11,7 @@
 //
 // Usage: 03_sec_4_2_kinematic3d [CASE...] [--scenarios N] [--max-expansions N]
 //            [--g-weight W] [--grid R] [--quick] [--out DIR] [--no-plot]
-//            [--write-scenarios DIR]
+//            [--write-scenarios DIR] [--expect CASE=STATUS,...,multiple=N]
 // CASE: steep-hill steep-hill-terrain cliff cliff-box cliff-polygon cliff-terrain
 //       local-minima multiple (default: all). --quick caps every named case at
 //       20000 expansions (CTest); the cliff family otherwise gets 800000
@@ -20,8 +20,10 @@
 // Prints each case beside the dissertation's figure and writes 3-D plots
 // (path, obstacles, terrain, start, goal) as PNG with examples/plot_3d.py.
 // --write-scenarios DIR writes the selected named cases as scenario files
-// (sbmpc-scenario/1, for `sbmpc plan`) and exits; the terrain cases are
-// skipped until the format has a `heightmap` type (docs/kinematic3d.md).
+// (sbmpc-scenario/1, for `sbmpc plan`; terrain as `heightmap` obstacles) and exits.
+// --expect CASE=STATUS,...,multiple=N (CTest): exit 1 unless each named case
+// ends with STATUS (success, no_path, limit_reached) and N of the 4.2.4 files
+// are solved. All plans share one planner (rebound to each world).
 #include <unistd.h>
 
 #include <algorithm>
@@ -62,31 +64,13 @@ struct Options {
   std::filesystem::path write_scenarios;
 };
 
-/// A named case as a scenario file (bounds, settings and budget written out).
+/// A named case as a scenario file (bounds, settings and budget written out;
+/// terrain as heightmap obstacles).
 bool write_scenario_file(const Case& c, const std::filesystem::path& dir) {
-  if (!c.terrain.empty()) {
-    std::printf("  %s: skipped (heightmap obstacles are not in the scenario format yet)\n", c.name.c_str());
-    return true;
-  }
-  sbmpc::io::Scenario sc;
-  sc.name = "sec-" + c.title.substr(0, c.title.find(' ')) + "/" + c.name + " | " + c.title + " | dissertation: " + c.paper;
-  sc.model = "kinematic3d";
-  sc.start = c.problem.start;
-  sc.goal_position = c.problem.goal.position;
-  sc.goal_radius = c.problem.goal.radius;
-  sc.state_bounds = {c.problem.state_bounds.min, c.problem.state_bounds.max};
-  sc.input_bounds = {c.problem.input_bounds.min, c.problem.input_bounds.max};
-  sc.state_bounds_given = sc.input_bounds_given = true;
-  sc.obstacles = c.obstacles;
-  sbmpc::io::PlannerOptions& p = sc.planner;
-  p.branching = c.settings.branching;
-  p.grid_resolution = Eigen::VectorXd::Constant(1, (*c.settings.grid_resolution)[0]);
-  p.integration_step = c.settings.integration_step;
-  p.control_period = c.settings.control_period;
-  p.g_weight = c.settings.g_weight;
-  p.h_weight = c.settings.h_weight;
-  p.max_expansions = c.settings.max_expansions;
-  p.time_limit = 0.0;  // budgets in expansions
+  Case budget = c;
+  budget.settings.time_limit = 0.0;  // budgets in expansions
+  const sbmpc::io::Scenario sc = to_scenario(
+      budget, "sec-" + c.title.substr(0, c.title.find(' ')) + "/" + c.name + " | " + c.title + " | dissertation: " + c.paper);
   std::filesystem::create_directories(dir);
   const auto path = dir / (c.name + ".json");
   sbmpc::io::write_scenario(sc, path);
@@ -120,12 +104,12 @@ void apply(const Options& o, Case& c) {
 }
 
 /// Plans one named case; returns false if a successful plan fails verification.
-bool run_named(const Options& o, Case c) {
+bool run_named(const Options& o, Case c, CasePlanner& planner, ex::Expectations& expect) {
   apply(o, c);
   const Model m;
   const World world = make_world(c);
-  Planner planner(m, world, c.settings);
-  const Plan plan = planner.plan(c.problem);
+  const Plan plan = planner.plan(c, world);
+  expect.check(c.name, sbmpc::to_string(plan.status));
   const bool ok = plan.status == sbmpc::PlanStatus::success;
   const std::string why = ok ? verify(m, world, c.problem, c.settings, plan) : "";
   char exp_rate[32];
@@ -145,7 +129,7 @@ bool run_named(const Options& o, Case c) {
 }
 
 /// Section 4.2.4: the public scenario files.
-bool run_multiple(const Options& o) {
+bool run_multiple(const Options& o, CasePlanner& planner, ex::Expectations& expect) {
   const auto files = sec424_files();
   const int n = std::min<int>(o.scenarios, static_cast<int>(files.size()));
   std::vector<double> times, lengths, expansions;
@@ -157,8 +141,7 @@ bool run_multiple(const Options& o) {
     apply(o, c);
     if (o.max_expansions <= 0 && !o.quick) c.settings.max_expansions = 200000;
     const World world = make_world(c);
-    Planner planner(m, world, c.settings);
-    const Plan plan = planner.plan(c.problem);
+    const Plan plan = planner.plan(c, world);
     times.push_back(plan.planning_time_s);
     expansions.push_back(static_cast<double>(plan.expansions));
     if (plan.status == sbmpc::PlanStatus::success) {
@@ -194,6 +177,7 @@ bool run_multiple(const Options& o) {
   std::printf("%-28s %12.2f m %20s\n", "mean path length", ex::mean(lengths), "-");
   std::printf("%-28s %14.0f\n", "median expansions", ex::median(expansions));
   std::printf("%-28s %10d/%d\n", "plans re-verified", verified, successes);
+  expect.check("multiple", successes);
   plot(o, "sec_4_2_4_multiple", "4.2.4 random start, goal and 40 obstacles (Figs. 4.10, 4.11)", panels);
   return verified == successes;
 }
@@ -202,9 +186,10 @@ bool run_multiple(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
+  ex::Expectations expect;
   ex::Args args(
       "[CASE...] [--scenarios N] [--max-expansions N] [--g-weight W] [--grid R] [--quick] [--out DIR] [--no-plot] "
-      "[--write-scenarios DIR]\nCASE: steep-hill steep-hill-terrain cliff cliff-box cliff-polygon cliff-terrain "
+      "[--write-scenarios DIR] [--expect CASE=STATUS,...,multiple=N]\nCASE: steep-hill steep-hill-terrain cliff cliff-box cliff-polygon cliff-terrain "
       "local-minima multiple (default: all)");
   args.value("--scenarios", o.scenarios)
       .value("--max-expansions", o.max_expansions)
@@ -216,6 +201,7 @@ int main(int argc, char** argv) {
       .value("--write-scenarios", o.write_scenarios)
       .positional(o.cases)
       .help();
+  expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (o.scenarios < 1 || (o.max_expansions == 0) || (o.grid == 0.0)) {
     std::fprintf(stderr, "--scenarios, --max-expansions and --grid must be positive\n");
@@ -239,6 +225,7 @@ int main(int argc, char** argv) {
   if (o.cases.empty()) selected = named;
 
   bool all_verified = true;
+  CasePlanner planner;  // every plan of the run
   try {
     if (!o.write_scenarios.empty()) {
       for (Case c : selected) {
@@ -255,13 +242,14 @@ int main(int argc, char** argv) {
           o.quick ? ", --quick (20000 expansions)" : "");
       std::printf("%-54s %3s %5s  %-13s %9s %9s %9s %10s  %-9s %s\n", "case", "B", "grid", "status", "time", "expans.",
                   "rate", "length", "verified", "dissertation");
-      for (const Case& c : selected) all_verified = run_named(o, c) && all_verified;
+      for (const Case& c : selected) all_verified = run_named(o, c, planner, expect) && all_verified;
     }
-    if (multiple) all_verified = run_multiple(o) && all_verified;
+    if (multiple) all_verified = run_multiple(o, planner, expect) && all_verified;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
   std::printf("\n(dissertation: 2.93 GHz Core 2 Duo; here: this machine, one thread, wall-clock planning time)\n");
-  return all_verified ? 0 : 1;
+  const int outcome = expect.finish();
+  return all_verified ? outcome : 1;
 }

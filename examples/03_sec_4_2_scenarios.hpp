@@ -18,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/io/scenario.hpp>
@@ -276,6 +277,26 @@ inline std::vector<Case> named_cases() {
   return {steep_hill(), steep_hill_terrain(), cliff(), cliff_box(), cliff_polygon(), cliff_terrain(), local_minima()};
 }
 
+/// One planner for a sequence of cases: rebound (Sbmpo::bind) to each case's
+/// world and settings, so its pools, heap and grid are reused.
+class CasePlanner {
+ public:
+  CasePlanner() = default;
+  CasePlanner(const CasePlanner&) = delete;  // the planner points at model_
+  CasePlanner& operator=(const CasePlanner&) = delete;
+  [[nodiscard]] Plan plan(const Case& c, const World& world) {
+    if (planner_)
+      planner_->bind(model_, world, c.settings);
+    else
+      planner_.emplace(model_, world, c.settings);
+    return planner_->plan(c.problem);
+  }
+
+ private:
+  Model model_;
+  std::optional<Planner> planner_;
+};
+
 // ---- 4.2.4 multiple obstacles: the public scenario files ----------------------
 
 inline std::filesystem::path sec424_dir() { return std::filesystem::path(SBMPC_DATA_DIR) / "scenarios" / "sec-4.2.4"; }
@@ -289,20 +310,32 @@ inline std::vector<std::filesystem::path> sec424_files() {
   return files;
 }
 
-/// A scenario file as a Case (its own settings, wall-clock limit off).
+/// A scenario file as a Case (its own settings, wall-clock limit off): the
+/// parser's typed values (io::TypedScenario<Kinematic3D>), copied as they are.
 inline Case load_case(const std::filesystem::path& file) {
   const sbmpc::io::Scenario sc = sbmpc::io::load_scenario(file);
+  const auto& t = sc.as<Model>();
   Case c;
   c.name = file.stem().string();
-  c.title = sc.name.substr(0, sc.name.find(' '));
-  c.obstacles = sc.obstacles;
-  c.problem.start = sbmpc::io::to_vec<6>(sc.start);
-  c.problem.goal = {sbmpc::io::to_vec<3>(sc.goal_position), sc.goal_radius};
-  c.problem.state_bounds = sbmpc::io::to_bounds<6>(sc.state_bounds);
-  c.problem.input_bounds = sbmpc::io::to_bounds<6>(sc.input_bounds);
-  c.settings = sbmpc::io::to_settings<6>(sc.settings);
+  c.title = t.info.name.substr(0, t.info.name.find(' '));
+  c.obstacles = t.info.obstacles;
+  c.problem = t.problem;
+  c.settings = t.settings;
   c.settings.time_limit = 0.0;
   return c;
+}
+
+/// A case as a scenario (obstacles, then terrain as heightmap obstacles; world
+/// built and problem validated by io::make_scenario), e.g. to write it as a file.
+inline sbmpc::io::Scenario to_scenario(const Case& c, std::string name, double vehicle_radius = 0.0) {
+  sbmpc::io::TypedScenario<Model> t;
+  t.info.name = std::move(name);
+  t.info.vehicle_radius = vehicle_radius;
+  t.info.obstacles = c.obstacles;
+  for (const auto& h : c.terrain) t.info.obstacles.emplace_back(h);
+  t.problem = c.problem;
+  t.settings = c.settings;
+  return sbmpc::io::make_scenario(std::move(t));
 }
 
 // ---- verification --------------------------------------------------------------

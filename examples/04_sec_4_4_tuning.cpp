@@ -12,13 +12,17 @@
 //
 // Usage: 04_sec_4_4_tuning [--scenario K] [--scenarios N] [--samples LO:HI:STEP]
 //            [--grids G1,G2,...] [--max-expansions N] [--g-weight W] [--repeats R]
-//            [--out DIR] [--no-plot]
+//            [--out DIR] [--no-plot] [--expect KEY=VALUE,...]
 // Defaults: scenario 0, all 100 scenarios, samples 10:40:2, grids
 // 0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.6,0.8,1.0, a budget of 20000 expansions
 // per plan (a plan that needs more counts as a failure, its time as spent),
 // 3 repeats of each single-scenario plan (minimum time; the search itself is
 // deterministic). --scenarios 0 skips the family sweep.
-// Every successful plan is re-verified (see 03_sec_4_2_scenarios.hpp).
+// Every successful plan is re-verified (see 03_sec_4_2_scenarios.hpp); all
+// plans share one planner (rebound to each world). --expect (CTest): exit 1
+// unless each single-scenario point ends as given (single.samples.20=success,
+// single.grids.0.5=limit) and each family row solves as many scenarios as
+// given (family.samples.20=2, family.grids.0.1=2).
 #include <unistd.h>
 
 #include <algorithm>
@@ -59,6 +63,8 @@ struct Run {
   double expansions = 0.0;
 };
 
+CasePlanner planner;  // every plan of the run: one workspace, rebound to each world and settings
+
 Run plan_once(const Case& base, int branching, double grid, const Options& o, int repeats) {
   const Model m;
   Case c = base;
@@ -70,8 +76,7 @@ Run plan_once(const Case& base, int branching, double grid, const Options& o, in
   Run r;
   r.time_s = 1e300;
   for (int k = 0; k < std::max(1, repeats); ++k) {
-    Planner planner(m, world, c.settings);
-    const Plan plan = planner.plan(c.problem);
+    const Plan plan = planner.plan(c, world);
     r.time_s = std::min(r.time_s, plan.planning_time_s);
     if (k == 0) {
       r.success = plan.status == sbmpc::PlanStatus::success;
@@ -96,6 +101,7 @@ struct Sweep {
 };
 
 int failures_verification = 0;
+ex::Expectations expect;  // --expect: single.samples.B=success|limit, family.grids.G=N, ...
 const bool tty = isatty(STDERR_FILENO) != 0;  // progress only on a terminal
 
 std::string single_sweep(const Options& o, const Case& c, const Sweep& s) {
@@ -111,6 +117,7 @@ std::string single_sweep(const Options& o, const Case& c, const Sweep& s) {
     const double v = s.values[k];
     const Run r = samples ? plan_once(c, static_cast<int>(v), 0.1, o, o.repeats) : plan_once(c, 25, v, o, o.repeats);
     if (r.success && !r.verified) ++failures_verification;
+    expect.check("single." + s.name + "." + fmt(samples ? "%.0f" : "%g", v), r.success ? "success" : "limit");
     std::printf("%8s  %-8s %8.1f ms %10s %11.0f%s\n", fmt(samples ? "%.0f" : "%.2f", v).c_str(),
                 r.success ? "success" : "limit", 1e3 * r.time_s, r.success ? fmt("%.2f", r.cost).c_str() : "-",
                 r.expansions, r.success && !r.verified ? "  VERIFICATION FAILED" : "");
@@ -150,6 +157,7 @@ std::string family_sweep(const Options& o, const std::vector<Case>& cases, const
       if (tty) std::fprintf(stderr, "\r  %s %s: %zu/%zu", s.name.c_str(), fmt("%g", v).c_str(), i + 1, cases.size());
     }
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
+    expect.check("family." + s.name + "." + fmt(samples ? "%.0f" : "%g", v), ok);
     const double rate = 100.0 * ok / static_cast<double>(cases.size());
     std::printf("%8s %7.0f%% %8.1f ms   [%7.1f, %7.1f] ms %8.1f ms   %5.3f [%5.3f, %5.3f] %9.0f\n",
                 fmt(samples ? "%.0f" : "%.2f", v).c_str(), rate, 1e3 * quantile(times, 0.5),
@@ -171,7 +179,7 @@ int main(int argc, char** argv) {
   Options o;
   ex::Args args(
       "[--scenario K] [--scenarios N] [--samples LO:HI:STEP] [--grids G1,G2,...] [--max-expansions N] "
-      "[--g-weight W] [--repeats R] [--out DIR] [--no-plot]");
+      "[--g-weight W] [--repeats R] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
   args.value("--scenario", o.scenario)
       .value("--scenarios", o.scenarios)
       .value("--samples",
@@ -193,6 +201,7 @@ int main(int argc, char** argv) {
       .value("--out", o.out)
       .flag("--no-plot", o.plot, false)
       .help();
+  expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (o.b_lo < 1 || o.b_step < 1 || o.b_hi < o.b_lo || o.grids.empty() || o.max_expansions == 0 || o.scenarios < 0 ||
       std::any_of(o.grids.begin(), o.grids.end(), [](double g) { return !(g > 0.0); })) {
@@ -239,5 +248,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
-  return failures_verification == 0 ? 0 : 1;
+  const int outcome = expect.finish();
+  return failures_verification == 0 ? outcome : 1;
 }

@@ -18,13 +18,19 @@
 // model samples delta_r, delta_s, n (bow planes pinned at 0: eqs. 2.27-2.29 have
 // none) and the full model samples all five inputs within Table 4.6.
 //
+// Each file is planned as the parser typed it (io::load_scenario(path).as<M>():
+// model, problem, Table 4.7 settings, world), one io::ScenarioPlanner for all.
+//
 // Usage: 05_sec_4_3_1_obstacles [--count N] [--first K] [--out DIR] [--no-plot]
+//            [--expect decoupled=N,full=M]
+// --expect: exit 1 unless N decoupled and M full-model plans succeed.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
+#include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/nps_auv2_decoupled.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
@@ -41,26 +47,6 @@ using sbmpc::Vec;
 namespace io = sbmpc::io;
 namespace col = sbmpc::collision;
 
-/// Planner settings of a scenario; a single grid number goes through the model's
-/// own mapping (position only for the NPS AUV II models).
-template <class M>
-sbmpc::Settings<12> settings_of(const io::Scenario& sc, const M& model) {
-  auto s = io::to_settings<12>(sc.settings);
-  if (sc.planner.grid_resolution && sc.planner.grid_resolution->size() == 1)
-    s.grid_resolution = model.grid_resolution((*sc.planner.grid_resolution)[0]);
-  return s;
-}
-
-template <class M>
-typename sbmpc::Sbmpo<M, col::World>::Problem problem_of(const io::Scenario& sc, const M& model) {
-  typename sbmpc::Sbmpo<M, col::World>::Problem pr;
-  pr.start = io::to_vec<12>(sc.start);
-  pr.goal = {io::to_vec<3>(sc.goal_position), sc.goal_radius};
-  pr.state_bounds = io::to_bounds<12>(sc.state_bounds);
-  pr.input_bounds = model.sampling_bounds(io::to_bounds<5>(sc.input_bounds));
-  return pr;
-}
-
 struct Family {
   std::vector<double> times, expansions, lengths;
   int successes = 0, verified = 0, count = 0;
@@ -68,18 +54,17 @@ struct Family {
 };
 
 template <class M>
-Family plan_family(const M& model, const char* dir, int first, int count, const char* color, ex::Panel3d* shown) {
+Family plan_family(io::ScenarioPlanner& planner, const char* dir, int first, int count, const char* color,
+                   ex::Panel3d* shown) {
   Family fam;
   for (int k = first; k < first + count; ++k) {
     char name[16];
     std::snprintf(name, sizeof name, "%03d.json", k);
     const auto path = std::filesystem::path(SBMPC_DATA_DIR) / "scenarios" / dir / name;
-    const io::Scenario sc = io::load_scenario(path);
-    const col::World world = sc.make_world();
-    const auto settings = settings_of(sc, model);
-    const auto pr = problem_of(sc, model);
-    sbmpc::Sbmpo<M, col::World> planner(model, world, settings);
-    const auto plan = planner.plan(pr);
+    const io::Scenario scenario = io::load_scenario(path);
+    const auto& sc = scenario.as<M>();
+    const auto& model = sc.model;
+    const auto plan = planner.plan_plan(sc);
     ++fam.count;
     fam.times.push_back(plan.planning_time_s);
     fam.expansions.push_back(static_cast<double>(plan.expansions));
@@ -90,7 +75,7 @@ Family plan_family(const M& model, const char* dir, int first, int count, const 
     }
     ++fam.successes;
     fam.lengths.push_back(plan.path_length);
-    const std::string why = ex::verify(model, world, pr, settings, plan);
+    const std::string why = ex::verify(model, *sc.world, sc.problem, sc.settings, plan);
     if (why.empty())
       ++fam.verified;
     else
@@ -98,13 +83,14 @@ Family plan_family(const M& model, const char* dir, int first, int count, const 
     if (shown && shown->paths.empty()) {
       shown->title = std::string(dir) + "/" + name + ", " + std::to_string(plan.planning_time_s * 1e3).substr(0, 5) +
                      " ms, " + std::to_string(plan.expansions) + " expansions";
-      for (const auto& o : sc.obstacles)
+      for (const auto& o : sc.info.obstacles)
         if (const auto* sp = std::get_if<col::Sphere>(&o))
           shown->spheres.emplace_back(sp->center[0], sp->center[1], sp->center[2], sp->radius);
       shown->paths.push_back({"SBMPC path", color,
                               ex::positions(plan.trajectory, [&](const auto& p) { return model.position(p.state); })});
-      shown->start = model.position(pr.start);
-      shown->goal = Vec<4>(pr.goal.position[0], pr.goal.position[1], pr.goal.position[2], pr.goal.radius);
+      const auto& goal = sc.problem.goal;
+      shown->start = model.position(sc.problem.start);
+      shown->goal = Vec<4>(goal.position[0], goal.position[1], goal.position[2], goal.radius);
     }
     if ((k - first + 1) % 10 == 0 || k + 1 == first + count)
       std::fprintf(stderr, "\r  %s: planned %d/%d", dir, k - first + 1, count);
@@ -119,21 +105,23 @@ int main(int argc, char** argv) {
   int count = 100, first = 0;
   std::filesystem::path out_dir = "sec_4_3_1_out";
   bool plot = true;
-  ex::Args args("[--count N] [--first K] [--out DIR] [--no-plot]");
+  ex::Expectations expect;
+  ex::Args args("[--count N] [--first K] [--out DIR] [--no-plot] [--expect decoupled=N,full=M]");
   args.value("--count", count).value("--first", first).value("--out", out_dir).flag("--no-plot", plot, false);
+  expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (count < 1 || first < 0 || first + count > 100) {
     std::fprintf(stderr, "--first/--count: need 0 <= first and first + count <= 100 (the public files)\n");
     return 2;
   }
 
-  const sbmpc::models::NpsAuv2Decoupled decoupled;
-  const sbmpc::models::NpsAuv2Full full;
+  io::ScenarioPlanner planner;  // one workspace per model, rebound to every file
   ex::Panel3d shown_d, shown_f;
   std::printf("Section 4.3.1 / Table 4.8: %d public scenarios per model (files %03d..%03d)\n", count, first,
               first + count - 1);
-  const Family d = plan_family(decoupled, "sec-4.3.1-decoupled", first, count, "tab:orange", &shown_d);
-  const Family f = plan_family(full, "sec-4.3.1-full", first, count, "tab:blue", &shown_f);
+  const Family d =
+      plan_family<sbmpc::models::NpsAuv2Decoupled>(planner, "sec-4.3.1-decoupled", first, count, "tab:orange", &shown_d);
+  const Family f = plan_family<sbmpc::models::NpsAuv2Full>(planner, "sec-4.3.1-full", first, count, "tab:blue", &shown_f);
 
   std::printf("\n%-30s %12s %12s   %-24s\n", "", "decoupled", "full 6-DOF", "Table 4.8 (dec. / full)");
   std::printf("%-30s %11.0f%% %11.0f%%   %-24s\n", "completion", 100.0 * d.successes / d.count,
@@ -163,5 +151,8 @@ int main(int argc, char** argv) {
       ex::write_figure(o, "Section 4.3.1 (Figs. 4.12, 4.13): decoupled (left) and full 6-DOF (right) model",
                        {shown_d, shown_f});
     });
-  return d.verified == d.successes && f.verified == f.successes ? 0 : 1;
+  expect.check("decoupled", d.successes);
+  expect.check("full", f.successes);
+  const int outcome = expect.finish();
+  return d.verified == d.successes && f.verified == f.successes ? outcome : 1;
 }

@@ -27,7 +27,15 @@
 // asymmetries differ), and the mirrored scene (z -> -z, a hill rising from the
 // seabed) is planned too, to show the outcome does not depend on this reading.
 //
-// Usage: 06_sec_4_3_2_steep_hill [--max-expansions N] [--out DIR] [--no-plot]
+// Each scene and model is one io::TypedScenario (io::make_scenario builds the
+// world and validates the problem), all planned by one io::ScenarioPlanner.
+//
+// Usage: 06_sec_4_3_2_steep_hill [--max-expansions N] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]
+// --expect (CTest): exit 1 unless each outcome is as given. Keys SCENE.decoupled,
+// SCENE.full (success, no_path, limit_reached) and SCENE.replay (the decoupled
+// controls on the full model: goal, hits_hill, state_bounds, misses, none) for
+// SCENE = text, lower, mirrored, open, open-heading0; sweep.B.lower.full,
+// sweep.B.open.full, ... for the sample-count sweep.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +43,8 @@
 #include <ostream>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
+#include <sbmpc/io/run.hpp>
+#include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/nps_auv2_decoupled.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
 #include <string>
@@ -47,6 +57,7 @@ namespace {
 namespace ex = sbmpc::examples;
 using sbmpc::Vec;
 namespace col = sbmpc::collision;
+namespace io = sbmpc::io;
 using Decoupled = sbmpc::models::NpsAuv2Decoupled;
 using Full = sbmpc::models::NpsAuv2Full;
 using State = Vec<12>;
@@ -54,6 +65,7 @@ using Input = Vec<5>;
 constexpr double deg = std::numbers::pi / 180.0;
 
 struct Scene {
+  std::string key;  ///< --expect key, e.g. "lower"
   std::string name;
   double z_top = -12.0;  ///< hill tops [m]; NaN: no hill
   double mirror = 1.0;   ///< -1: every z negated (a hill rising from the seabed in NED)
@@ -69,11 +81,6 @@ struct Scene {
     if (std::isnan(z_top)) return out;
     for (int i = 0; i < 6; ++i) out.emplace_back(ridge_x, -2.5 + 6.0 * i, mirror * (z_top - radius), radius);
     return out;
-  }
-  [[nodiscard]] col::World world() const {
-    col::World w(3);
-    for (const auto& s : spheres()) w.add(col::Sphere{Eigen::Vector3d(s[0], s[1], s[2]), s[3]});
-    return w;
   }
   [[nodiscard]] Vec<3> start_pos() const { return Vec<3>(start[0], start[1], mirror * start[2]); }
   [[nodiscard]] Vec<3> goal_pos() const { return Vec<3>(goal[0], goal[1], mirror * goal[2]); }
@@ -93,16 +100,22 @@ struct Scene {
     }
     return b;
   }
+  /// The scene for `model` with settings `s` (the model's input bounds; it samples what it chooses).
+  template <class M>
+  [[nodiscard]] io::Scenario scenario(const M& model, const sbmpc::Settings<12>& s) const {
+    io::TypedScenario<M> t;
+    t.info.name = name;
+    for (const auto& b : spheres()) t.info.obstacles.emplace_back(col::Sphere{Eigen::Vector3d(b[0], b[1], b[2]), b[3]});
+    t.model = model;
+    t.problem = {start_state(), {goal_pos(), goal_radius}, state_bounds(), model.default_input_bounds()};
+    t.settings = s;
+    return io::make_scenario(std::move(t));
+  }
 };
 
+/// Table 4.7 (the NPS AUV II models' default settings) with an expansion budget instead of a wall-clock limit.
 sbmpc::Settings<12> table_4_7(std::size_t max_expansions) {
-  sbmpc::Settings<12> s;
-  s.branching = 20;
-  s.grid_resolution = Full{}.grid_resolution(0.5);
-  s.integration_step = 0.5;
-  s.control_period = 10.0;
-  s.g_weight = 1.0;
-  s.h_weight = 1.2;
+  auto s = sbmpc::default_settings(Full{});
   s.max_expansions = max_expansions;
   s.time_limit = 0.0;  // the expansion budget bounds the search
   return s;
@@ -110,21 +123,19 @@ sbmpc::Settings<12> table_4_7(std::size_t max_expansions) {
 
 template <class M>
 struct Run {
+  io::Scenario scenario;  ///< what was planned (a TypedScenario<M>)
   sbmpc::Plan<12, 5> plan;
-  typename sbmpc::Sbmpo<M, col::World>::Problem problem;
   std::string verification;  ///< "" when the plan passed every check
+  [[nodiscard]] const io::TypedScenario<M>& typed() const { return scenario.as<M>(); }
 };
 
 template <class M>
-Run<M> plan_scene(const M& model, const Scene& sc, const col::World& world, const sbmpc::Settings<12>& s) {
-  Run<M> r;
-  r.problem.start = sc.start_state();
-  r.problem.goal = {sc.goal_pos(), sc.goal_radius};
-  r.problem.state_bounds = sc.state_bounds();
-  r.problem.input_bounds = model.sampling_bounds(model.default_input_bounds());
-  sbmpc::Sbmpo<M, col::World> planner(model, world, s);
-  r.plan = planner.plan(r.problem);
-  if (r.plan.status == sbmpc::PlanStatus::success) r.verification = ex::verify(model, world, r.problem, s, r.plan);
+Run<M> plan_scene(io::ScenarioPlanner& planner, const M& model, const Scene& sc, const sbmpc::Settings<12>& s) {
+  Run<M> r{sc.scenario(model, s), {}, {}};
+  const auto& t = r.typed();
+  r.plan = planner.plan_plan(t);
+  if (r.plan.status == sbmpc::PlanStatus::success)
+    r.verification = ex::verify(t.model, *t.world, t.problem, t.settings, r.plan);
   return r;
 }
 
@@ -137,9 +148,12 @@ struct Replay {
   bool goal_reached = false;
 };
 
-template <class M, class Problem>
-Replay replay_on(const M& model, const Problem& pr, const col::World& world, const sbmpc::Settings<12>& s,
-                 const std::vector<sbmpc::ControlSegment<5>>& controls) {
+template <class M>
+Replay replay_on(const io::TypedScenario<M>& scenario, const std::vector<sbmpc::ControlSegment<5>>& controls) {
+  const M& model = scenario.model;
+  const auto& pr = scenario.problem;
+  const auto& s = scenario.settings;
+  const col::World& world = *scenario.world;
   Replay out;
   const auto traj = sbmpc::simulate(model, s.integrator, s.integration_step, pr.start, controls);
   for (std::size_t i = 0; i < traj.size(); ++i) {
@@ -187,8 +201,10 @@ int main(int argc, char** argv) {
   std::size_t max_expansions = 200000;
   std::filesystem::path out_dir = "sec_4_3_2_out";
   bool plot = true;
-  ex::Args args("[--max-expansions N] [--out DIR] [--no-plot]");
+  ex::Expectations expect;
+  ex::Args args("[--max-expansions N] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
   args.value("--max-expansions", max_expansions).value("--out", out_dir).flag("--no-plot", plot, false);
+  expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (max_expansions < 1) {
     std::fprintf(stderr, "--max-expansions: must be >= 1\n");
@@ -227,19 +243,24 @@ int main(int argc, char** argv) {
   std::vector<Scene> scenes;
   {
     Scene s;
+    s.key = "text";
     s.name = "text hill (tops 8 m above the z = -20 floor)";
     s.z_top = -12.0;
     scenes.push_back(s);
+    s.key = "lower";
     s.name = "lower hill (tops 5 m above the floor)";
     s.z_top = -15.0;
     scenes.push_back(s);
+    s.key = "mirrored";
     s.name = "lower hill, mirrored z (rising from the seabed)";
     s.mirror = -1.0;
     scenes.push_back(s);
+    s.key = "open";
     s.name = "no hill";
     s.mirror = 1.0;
     s.z_top = std::nan("");
     scenes.push_back(s);
+    s.key = "open-heading0";
     s.name = "no hill, 4.2.1 heading 0 deg";
     s.aim = false;
     scenes.push_back(s);
@@ -255,9 +276,10 @@ int main(int argc, char** argv) {
   };
   std::vector<Kept> kept;
   bool all_verified = true;
+  io::ScenarioPlanner planner;  // every plan of the run
   for (const Scene& sc : scenes) {
-    const col::World world = sc.world();
-    Kept k{plan_scene(decoupled, sc, world, settings), plan_scene(full, sc, world, settings), {}, sc};
+    Kept k{plan_scene(planner, decoupled, sc, settings), plan_scene(planner, full, sc, settings), {}, sc};
+    std::string replay = "none";
     char dtext[64], ftext[64], rtext[96] = "-";
     std::snprintf(dtext, sizeof dtext, "%s (%zu exp, %.0f ms)", std::string(sbmpc::to_string(k.d.plan.status)).c_str(),
                   k.d.plan.expansions, 1e3 * k.d.plan.planning_time_s);
@@ -265,15 +287,22 @@ int main(int argc, char** argv) {
                   k.f.plan.expansions);
     if (k.d.plan.status == sbmpc::PlanStatus::success) {
       all_verified = all_verified && k.d.verification.empty();
-      k.r = replay_on(full, k.d.problem, world, settings, k.d.plan.controls);
-      if (k.r.goal_reached)
+      k.r = replay_on(k.f.typed(), k.d.plan.controls);  // same start, goal, bounds and hill
+      if (k.r.goal_reached) {
+        replay = "goal";
         std::snprintf(rtext, sizeof rtext, "reaches the goal");
-      else if (k.r.t_violation >= 0)
+      } else if (k.r.t_violation >= 0) {
+        replay = k.r.violation == "hits the hill" ? "hits_hill" : "state_bounds";
         std::snprintf(rtext, sizeof rtext, "%s at t = %.1f s (closest %.1f m)", k.r.violation.c_str(), k.r.t_violation,
                       k.r.min_goal_distance);
-      else
+      } else {
+        replay = "misses";
         std::snprintf(rtext, sizeof rtext, "misses the goal by %.1f m", k.r.min_goal_distance);
+      }
     }
+    expect.check(sc.key + ".decoupled", sbmpc::to_string(k.d.plan.status));
+    expect.check(sc.key + ".full", sbmpc::to_string(k.f.plan.status));
+    expect.check(sc.key + ".replay", replay);
     if (k.f.plan.status == sbmpc::PlanStatus::success) all_verified = all_verified && k.f.verification.empty();
     std::printf("%-48s %-30s %-22s %s\n", sc.name.c_str(), dtext, ftext, rtext);
     kept.push_back(std::move(k));
@@ -311,9 +340,11 @@ int main(int argc, char** argv) {
     sb.branching = b;
     std::printf("  %-12d", b);
     for (const Kept* k : {&low, &open}) {
-      const col::World world = k->scene.world();
-      const auto d = plan_scene(decoupled, k->scene, world, sb);
-      const auto f = plan_scene(full, k->scene, world, sb);
+      const auto d = plan_scene(planner, decoupled, k->scene, sb);
+      const auto f = plan_scene(planner, full, k->scene, sb);
+      const std::string key = "sweep." + std::to_string(b) + "." + k->scene.key;
+      expect.check(key + ".decoupled", sbmpc::to_string(d.plan.status));
+      expect.check(key + ".full", sbmpc::to_string(f.plan.status));
       if (k == &low && ok(f)) full_never_clears_low_hill = false;
       if (k == &open && ok(f)) full_finds_open_water = true;
       char cell[64];
@@ -355,9 +386,10 @@ int main(int argc, char** argv) {
            panel("(b) side view", "xz", low.r.states, "full-model replay", "tab:blue")});
     });
   }
+  const int outcome = expect.finish();
   if (!all_verified) {
     std::fprintf(stderr, "a returned plan failed verification\n");
     return 1;
   }
-  return 0;
+  return outcome;
 }

@@ -21,13 +21,22 @@
 //  - dynamic: Table 4.6 bounds with x, y limited to the scene box [-5, 30] m,
 //    Table 4.7 parameters.
 //
+// Each model's query is one io::TypedScenario (io::make_scenario builds the
+// world and validates the problem), all planned by one io::ScenarioPlanner.
+//
 // Usage: 07_sec_4_3_3_cliff [--kinematic-grid R] [--max-expansions N] [--out DIR] [--no-plot]
+//            [--expect KEY=VALUE,...]
+// --expect (CTest): exit 1 unless each outcome (success, no_path, limit_reached)
+// is as given. Keys kinematic, decoupled, full; B.heading0.decoupled,
+// B.aimed.full, ... (B = 40, 80) for the variants.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
+#include <sbmpc/io/run.hpp>
+#include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/kinematic3d.hpp>
 #include <sbmpc/models/nps_auv2_decoupled.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
@@ -45,6 +54,7 @@ using Kinematic = sbmpc::models::Kinematic3D;
 using Decoupled = sbmpc::models::NpsAuv2Decoupled;
 using Full = sbmpc::models::NpsAuv2Full;
 namespace ex = sbmpc::examples;
+namespace io = sbmpc::io;
 
 const Vec<3> start_pos(-4.0, 7.0, -17.0);
 const Vec<3> goal_pos(25.0, 14.0, -5.0);
@@ -58,37 +68,44 @@ std::vector<Vec<4>> cliff_spheres() {
   return out;
 }
 
-col::World make_world() {
-  col::World w(3);
-  for (const auto& s : cliff_spheres()) w.add(col::Sphere{Eigen::Vector3d(s[0], s[1], s[2]), s[3]});
-  return w;
+/// The cliff scene for `model`: its start state, problem bounds and settings.
+template <class M>
+io::Scenario cliff_scenario(const M& model, const sbmpc::StateOf<M>& start, const sbmpc::Bounds<M::state_dim>& bounds,
+                            const sbmpc::Settings<M::state_dim>& settings) {
+  io::TypedScenario<M> t;
+  t.info.name = "sec-4.3.3/cliff";
+  for (const auto& s : cliff_spheres()) t.info.obstacles.emplace_back(col::Sphere{Eigen::Vector3d(s[0], s[1], s[2]), s[3]});
+  t.model = model;
+  t.problem = {start, {goal_pos, goal_radius}, bounds, model.default_input_bounds()};
+  t.settings = settings;
+  return io::make_scenario(std::move(t));
+}
+
+/// Plans `scenario` (model M) and re-verifies a success into *verification.
+template <class M>
+sbmpc::Plan<M::state_dim, M::input_dim> plan_verified(io::ScenarioPlanner& planner, const io::Scenario& scenario,
+                                                      std::string* verification) {
+  const auto& t = scenario.as<M>();
+  auto plan = planner.plan_plan(t);
+  if (verification && plan.status == sbmpc::PlanStatus::success)
+    *verification = ex::verify(t.model, *t.world, t.problem, t.settings, plan);
+  return plan;
 }
 
 template <class M>
-sbmpc::Plan<12, 5> plan_dynamic(const M& model, const col::World& world, int branching, std::size_t max_expansions,
-                                bool aim, std::string* verification) {
-  sbmpc::Settings<12> s;  // Table 4.7
+sbmpc::Plan<12, 5> plan_dynamic(io::ScenarioPlanner& planner, const M& model, int branching,
+                                std::size_t max_expansions, bool aim, std::string* verification) {
+  auto s = sbmpc::default_settings(model);  // Table 4.7
   s.branching = branching;
-  s.grid_resolution = model.grid_resolution(0.5);
-  s.integration_step = 0.5;
-  s.control_period = 10.0;
-  s.g_weight = 1.0;
-  s.h_weight = 1.2;
   s.max_expansions = max_expansions;
   s.time_limit = 0.0;
-  typename sbmpc::Sbmpo<M, col::World>::Problem pr;
-  pr.start = Vec<12>::Zero();  // at rest, zero attitude
-  pr.start.template segment<3>(6) = start_pos;
-  if (aim) pr.start[11] = std::atan2(goal_pos[1] - start_pos[1], goal_pos[0] - start_pos[0]);
-  pr.goal = {goal_pos, goal_radius};
-  pr.state_bounds = Full::table_4_6_state_bounds();
-  pr.state_bounds.min[6] = pr.state_bounds.min[7] = -5.0;
-  pr.state_bounds.max[6] = pr.state_bounds.max[7] = 30.0;
-  pr.input_bounds = model.sampling_bounds(model.default_input_bounds());
-  sbmpc::Sbmpo<M, col::World> planner(model, world, s);
-  auto plan = planner.plan(pr);
-  if (verification && plan.status == sbmpc::PlanStatus::success) *verification = ex::verify(model, world, pr, s, plan);
-  return plan;
+  Vec<12> start = Vec<12>::Zero();  // at rest, zero attitude
+  start.segment<3>(6) = start_pos;
+  if (aim) start[11] = std::atan2(goal_pos[1] - start_pos[1], goal_pos[0] - start_pos[0]);
+  auto bounds = Full::table_4_6_state_bounds();
+  bounds.min[6] = bounds.min[7] = -5.0;
+  bounds.max[6] = bounds.max[7] = 30.0;
+  return plan_verified<M>(planner, cliff_scenario(model, start, bounds, s), verification);
 }
 
 /// Height gained (+z) within `distance` metres of travel from rest under the strongest constant climb command.
@@ -111,18 +128,20 @@ int main(int argc, char** argv) {
   std::size_t max_expansions = 200000;
   std::filesystem::path out_dir = "sec_4_3_3_out";
   bool plot = true;
-  ex::Args args("[--kinematic-grid R] [--max-expansions N] [--out DIR] [--no-plot]");
+  ex::Expectations expect;
+  ex::Args args("[--kinematic-grid R] [--max-expansions N] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
   args.value("--kinematic-grid", kinematic_grid)
       .value("--max-expansions", max_expansions)
       .value("--out", out_dir)
       .flag("--no-plot", plot, false);
+  expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (!(kinematic_grid > 0.0) || max_expansions < 1) {
     std::fprintf(stderr, "--kinematic-grid: must be > 0; --max-expansions: >= 1\n");
     return 2;
   }
 
-  const col::World world = make_world();
+  io::ScenarioPlanner planner;  // every plan of the run
   std::printf(
       "Section 4.3.3 cliff: 39 spheres (wall at x = %.0f m up to z = %.1f m), start (-4, 7, -17), goal\n"
       "(25, 14, -5) r = %.0f m; budget %zu expansions per plan\n",
@@ -130,30 +149,25 @@ int main(int argc, char** argv) {
 
   // Kinematic model (sec. 4.2.2 settings, grid as chosen).
   const Kinematic kin;
-  sbmpc::Settings<6> ks;
+  auto ks = sbmpc::default_settings(kin);  // sec. 4.2.2: B = 35, T = 0.1 s, period 1 s, f = 0.8 g + h
   ks.branching = 35;
   ks.grid_resolution = kin.grid_resolution(kinematic_grid);
-  ks.integration_step = 0.1;
-  ks.control_period = 1.0;
-  ks.g_weight = 0.8;
-  ks.h_weight = 1.0;
   ks.max_expansions = max_expansions;
   ks.time_limit = 0.0;
-  sbmpc::Sbmpo<Kinematic, col::World>::Problem kp;
-  kp.start = Vec<6>::Zero();
-  kp.start.head<3>() = start_pos;
-  kp.goal = {goal_pos, goal_radius};
-  kp.state_bounds = kin.default_state_bounds();
-  kp.input_bounds = kin.default_input_bounds();
-  sbmpc::Sbmpo<Kinematic, col::World> kplanner(kin, world, ks);
-  const auto kplan = kplanner.plan(kp);
-  const std::string kver = kplan.status == sbmpc::PlanStatus::success ? ex::verify(kin, world, kp, ks, kplan) : "";
+  Vec<6> kstart = Vec<6>::Zero();
+  kstart.head<3>() = start_pos;
+  std::string kver;
+  const auto kplan =
+      plan_verified<Kinematic>(planner, cliff_scenario(kin, kstart, kin.default_state_bounds(), ks), &kver);
 
   std::string dver, fver;
   const Decoupled decoupled;
   const Full full;
-  const auto dplan = plan_dynamic(decoupled, world, 20, max_expansions, false, &dver);
-  const auto fplan = plan_dynamic(full, world, 20, max_expansions, false, &fver);
+  const auto dplan = plan_dynamic(planner, decoupled, 20, max_expansions, false, &dver);
+  const auto fplan = plan_dynamic(planner, full, 20, max_expansions, false, &fver);
+  expect.check("kinematic", sbmpc::to_string(kplan.status));
+  expect.check("decoupled", sbmpc::to_string(dplan.status));
+  expect.check("full", sbmpc::to_string(fplan.status));
 
   auto line = [](const char* name, const auto& plan, const std::string& ver, const char* diss) {
     char what[96];
@@ -194,8 +208,11 @@ int main(int argc, char** argv) {
   bool any_dynamic_path = d_ok || f_ok;
   for (int b : {40, 80}) {
     for (bool aim : {false, true}) {
-      const auto d = plan_dynamic(decoupled, world, b, max_expansions, aim, nullptr);
-      const auto f = plan_dynamic(full, world, b, max_expansions, aim, nullptr);
+      const auto d = plan_dynamic(planner, decoupled, b, max_expansions, aim, nullptr);
+      const auto f = plan_dynamic(planner, full, b, max_expansions, aim, nullptr);
+      const std::string key = std::to_string(b) + (aim ? ".aimed." : ".heading0.");
+      expect.check(key + "decoupled", sbmpc::to_string(d.status));
+      expect.check(key + "full", sbmpc::to_string(f.status));
       any_dynamic_path =
           any_dynamic_path || d.status == sbmpc::PlanStatus::success || f.status == sbmpc::PlanStatus::success;
       std::printf("  B = %-3d %-12s decoupled %-14s (%zu exp)   full %-14s (%zu exp)\n", b, aim ? "aimed" : "heading 0",
@@ -230,7 +247,8 @@ int main(int argc, char** argv) {
                        panels, 2, "z [m] (the dissertation's numbers)");
     });
   }
+  const int outcome = expect.finish();
   const bool verified = kver.empty() && dver.empty() && fver.empty();
   if (!verified) std::fprintf(stderr, "a returned plan failed verification\n");
-  return verified ? 0 : 1;
+  return verified ? outcome : 1;
 }

@@ -4,6 +4,8 @@
 ///  - statistics of a sample: median(), mean(), quantile();
 ///  - Args: the small command-line parser every example uses (flags with
 ///    values, numbers validated, `unknown argument` + usage -> exit status 2);
+///  - Expectations: the outcomes a run must reproduce (`--expect key=value,...`,
+///    what the examples' CTests pass), checked at the end of the run;
 ///  - verify(): the independent re-check of a returned plan, sbmpc::verify_plan()
 ///    against the World's FCL reference queries (FclReference), as a message;
 ///  - the plot data of examples/plot_paths_3d.py (Panel3d, write_figure()) and
@@ -16,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <ostream>
@@ -169,6 +172,78 @@ class Args {
   std::vector<Option> options_;
   std::vector<std::string>* positional_ = nullptr;
   bool help_ = false;
+};
+
+// ---- expected outcomes -------------------------------------------------------------
+
+/// Outcomes a run must reproduce, given as `--expect key=value[,key=value...]`
+/// (the flag may repeat). The program reports every outcome it measures with
+/// check(key, value) (values compared as text: statuses, counts); finish()
+/// prints each mismatch and each expected key the run never measured, and
+/// returns 1 if there was any, else 0 (also when nothing was expected). This
+/// is what makes an example's CTest fail when its outcome changes.
+class Expectations {
+ public:
+  /// Adds `key=value,...` (for Args::value); false on a malformed entry or a repeated key.
+  bool parse(const std::string& spec) {
+    std::size_t pos = 0;
+    while (pos <= spec.size()) {
+      const std::size_t end = std::min(spec.find(',', pos), spec.size());
+      const std::string item = spec.substr(pos, end - pos);
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) return false;
+      if (!expected_.emplace(item.substr(0, eq), Entry{item.substr(eq + 1)}).second) return false;
+      pos = end + 1;
+    }
+    return true;
+  }
+  /// Records the measured `actual` of `key` (checked only if `key` is expected).
+  void check(const std::string& key, const std::string& actual) {
+    const auto it = expected_.find(key);
+    if (it == expected_.end()) return;
+    it->second.seen = true;
+    if (it->second.value != actual) {
+      std::fprintf(stderr, "OUTCOME CHANGED: %s: expected %s, got %s\n", key.c_str(), it->second.value.c_str(),
+                   actual.c_str());
+      ++failures_;
+    }
+  }
+  void check(const std::string& key, std::string_view actual) { check(key, std::string(actual)); }
+  void check(const std::string& key, const char* actual) { check(key, std::string(actual)); }
+  void check(const std::string& key, bool actual) { check(key, std::string(actual ? "yes" : "no")); }
+  template <class T>
+    requires std::is_integral_v<T>
+  void check(const std::string& key, T actual) {
+    check(key, std::to_string(actual));
+  }
+  [[nodiscard]] bool empty() const { return expected_.empty(); }
+  /// Reports unmeasured keys and the summary; 1 if any expectation failed, else 0.
+  [[nodiscard]] int finish() {
+    if (expected_.empty()) return 0;
+    for (const auto& [key, e] : expected_)
+      if (!e.seen) {
+        std::fprintf(stderr, "OUTCOME CHANGED: %s: expected %s, but the run did not measure it\n", key.c_str(),
+                     e.value.c_str());
+        ++failures_;
+      }
+    if (failures_ == 0)
+      std::printf("expected outcomes: all %zu reproduced\n", expected_.size());
+    else
+      std::fprintf(stderr, "expected outcomes: %d of %zu not reproduced\n", failures_, expected_.size());
+    return failures_ == 0 ? 0 : 1;
+  }
+  /// Registers `--expect` with `args`.
+  void add_to(Args& args) {
+    args.value("--expect", [this](const std::string& v) { return parse(v); });
+  }
+
+ private:
+  struct Entry {
+    std::string value;
+    bool seen = false;
+  };
+  std::map<std::string, Entry> expected_;
+  int failures_ = 0;
 };
 
 // ---- verification ----------------------------------------------------------------

@@ -424,9 +424,11 @@ TEST_CASE("full model: mass matrix and derivative", "[model][nps_auv2][full]") {
   const long after = allocations.load();
   CHECK(after == before);
   CHECK(acc.allFinite());
-  const std::vector<double> probe(static_cast<std::size_t>(acc.size()), acc[0]);  // the counter works
+  // The counter works: a direct call of ::operator new (which, unlike a
+  // new-expression, a compiler may not elide, as clang does) is counted.
+  void* probe = ::operator new(16);
   CHECK(allocations.load() > after);
-  CHECK(probe.size() == 12);
+  ::operator delete(probe);
 }
 
 // ============================ decoupled model ===============================

@@ -13,22 +13,24 @@
 
 namespace sbmpc::baselines {
 
-Problem2D make_problem(const io::Scenario& s, const collision::World& world, int horizon) {
-  if (s.model != "kinematic2d") throw std::invalid_argument(s.name + ": model must be kinematic2d, not " + s.model);
-  if (s.settings.integrator != Integrator::euler) throw std::invalid_argument(s.name + ": integrator must be euler");
+Problem2D make_problem(const io::Scenario& scenario, int horizon) {
+  if (scenario.model() != Model::name)
+    throw std::invalid_argument(scenario.name() + ": model must be kinematic2d, not " + std::string(scenario.model()));
+  const auto& s = scenario.as<Model>();
+  if (s.settings.integrator != Integrator::euler) throw std::invalid_argument(s.info.name + ": integrator must be euler");
   Problem2D p;
-  p.name = s.name;
-  p.start = io::to_vec<3>(s.start);
-  p.goal = io::to_vec<2>(s.goal_position);
-  p.goal_radius = s.goal_radius;
-  p.state_bounds = io::to_bounds<3>(s.state_bounds);
-  p.input_bounds = io::to_bounds<2>(s.input_bounds);
-  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
-    const auto* c = std::get_if<collision::Sphere>(&s.obstacles[i]);
-    if (!c) throw std::invalid_argument(s.name + ": obstacles[" + std::to_string(i) + "] is not a sphere");
-    p.circles.push_back({c->center.head<2>(), c->radius + s.vehicle_radius});
+  p.name = s.info.name;
+  p.start = s.problem.start;
+  p.goal = s.problem.goal.position;
+  p.goal_radius = s.problem.goal.radius;
+  p.state_bounds = s.problem.state_bounds;
+  p.input_bounds = s.problem.input_bounds;
+  for (std::size_t i = 0; i < s.info.obstacles.size(); ++i) {
+    const auto* c = std::get_if<collision::Sphere>(&s.info.obstacles[i]);
+    if (!c) throw std::invalid_argument(s.info.name + ": obstacles[" + std::to_string(i) + "] is not a sphere");
+    p.circles.push_back({c->center.head<2>(), c->radius + s.info.vehicle_radius});
   }
-  p.world = &world;
+  p.world = s.world.get();
   p.integration_step = s.settings.integration_step;
   p.control_period = s.settings.control_period;
   p.horizon = horizon;
@@ -93,17 +95,18 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-SbmpcRun run_sbmpc(const io::Scenario& s, const collision::World& world) {
-  const Model model;
-  const Problem2D p = make_problem(s, world, 0);
-  Sbmpo<Model, collision::World>::Problem pr;
-  pr.start = p.start;
-  pr.goal = {p.goal, p.goal_radius};
-  pr.state_bounds = p.state_bounds;
-  pr.input_bounds = p.input_bounds;
-  auto settings = io::to_settings<3>(s.settings);
-  settings.time_limit = 0.0;  // bounded by max_expansions; CPU time is measured here
-  Sbmpo<Model, collision::World> planner(model, world, settings);
+SbmpcRun SbmpcRunner::run(const io::Scenario& scenario) {
+  const Problem2D p = make_problem(scenario, 0);
+  const auto& s = scenario.as<Model>();
+  model_ = s.model;
+  settings_ = s.settings;
+  settings_.time_limit = 0.0;  // bounded by max_expansions; CPU time is measured here
+  if (planner_)
+    planner_->bind(model_, *s.world, settings_);
+  else
+    planner_.emplace(model_, *s.world, settings_);
+  auto& planner = *planner_;
+  const auto& pr = s.problem;
   const double t0 = cpu_seconds();
   const auto plan = planner.plan(pr);
   const double t = cpu_seconds() - t0;
@@ -122,6 +125,8 @@ SbmpcRun run_sbmpc(const io::Scenario& s, const collision::World& world) {
   out.horizon = static_cast<int>(plan.controls.size());
   return out;
 }
+
+SbmpcRun run_sbmpc(const io::Scenario& scenario) { return SbmpcRunner().run(scenario); }
 
 // The examples' statistics (examples/common.hpp), shared rather than repeated.
 double median(std::vector<double> v) { return examples::median(std::move(v)); }

@@ -9,10 +9,12 @@
 /// Not part of the library: benchmark code only.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/base/types.hpp>
+#include <sbmpc/core/sbmpo.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,10 +41,12 @@ struct Problem2D {
   int horizon = 0;                 ///< N*: control periods of SBMPC's plan (Table 4.2's N)
 };
 
-/// A 2-D kinematic scenario as a Problem2D. `world` must outlive the result.
+/// A 2-D kinematic scenario as a Problem2D, read from its typed values
+/// (io::TypedScenario<Kinematic2D>); `world` points at the scenario's world, so
+/// `scenario` must outlive the result.
 /// \throws std::invalid_argument if the model is not kinematic2d, the
 /// integrator is not Euler or an obstacle is not a sphere.
-[[nodiscard]] Problem2D make_problem(const io::Scenario& scenario, const collision::World& world, int horizon);
+[[nodiscard]] Problem2D make_problem(const io::Scenario& scenario, int horizon);
 
 /// A problem from its parts, owning its World (tests, one-off runs): the
 /// model's default bounds (section 4.1.1), goal radius 0.5 m, Table 4.2 steps,
@@ -96,7 +100,21 @@ struct SbmpcRun {
   Run run;
   int horizon = 0;  ///< N*: control periods of the plan (0 without a plan)
 };
-[[nodiscard]] SbmpcRun run_sbmpc(const io::Scenario& scenario, const collision::World& world);
+
+/// run_sbmpc() for a sequence of scenarios with one planner, rebound
+/// (Sbmpo::bind) to each scenario's world and settings, its workspace kept.
+class SbmpcRunner {
+ public:
+  [[nodiscard]] SbmpcRun run(const io::Scenario& scenario);
+
+ private:
+  Model model_;
+  Settings<Model::state_dim> settings_;
+  std::optional<Sbmpo<Model, collision::World>> planner_;
+};
+
+/// One scenario with a fresh SbmpcRunner.
+[[nodiscard]] SbmpcRun run_sbmpc(const io::Scenario& scenario);
 
 /// Median and mean of a sample (0 for an empty one).
 [[nodiscard]] double median(std::vector<double> v);

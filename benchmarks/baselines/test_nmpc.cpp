@@ -423,10 +423,9 @@ TEST_CASE("Table 4.3 scenarios: every applied plan is feasible, nothing collides
     char name[64];
     std::snprintf(name, sizeof name, "/scenarios/table-4.3/%03d.json", index);
     const auto scenario = sbmpc::io::load_scenario(std::string(SBMPC_DATA_DIR) + name);
-    const auto world = scenario.make_world();
-    const SbmpcRun sbmpc = run_sbmpc(scenario, world);
+    const SbmpcRun sbmpc = run_sbmpc(scenario);
     REQUIRE(sbmpc.run.success);
-    const Problem2D p = make_problem(scenario, world, sbmpc.horizon);  // N* from SBMPC, as in the dissertation
+    const Problem2D p = make_problem(scenario, sbmpc.horizon);  // N* from SBMPC, as in the dissertation
     INFO("scenario " << index << " N* " << p.horizon);
     for (int method = 0; method < 3; ++method) {
       std::vector<UpdateRecord> trace;

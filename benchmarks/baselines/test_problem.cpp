@@ -74,14 +74,13 @@ TEST_CASE("judge: collisions, state bounds and input bounds fail at the offendin
 
 TEST_CASE("run_sbmpc: a public Table 4.3 scenario is solved and judged like the planner's own result") {
   const auto s = sbmpc::io::load_scenario(SBMPC_DATA_DIR "/scenarios/table-4.3/000.json");
-  const auto world = s.make_world();
-  const auto r = run_sbmpc(s, world);
+  const auto r = run_sbmpc(s);
   REQUIRE(r.run.success);
   CHECK(r.horizon >= 15);  // at least 28.3 m at <= 2 m/s
   CHECK(r.run.distance >= std::hypot(20.0, 20.0) - 0.5);
   CHECK(r.run.distance < 1.2 * std::hypot(20.0, 20.0));
   CHECK(static_cast<int>(r.run.controls.size()) == r.horizon);
-  const auto p = make_problem(s, world, r.horizon);
+  const auto p = make_problem(s, r.horizon);
   CHECK(p.circles.size() == 30);
   CHECK(p.horizon == r.horizon);
   CHECK(r.run.first_update_s > 0.0);

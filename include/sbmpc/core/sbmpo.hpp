@@ -178,7 +178,9 @@ class Sbmpo {
   /// stored end (so it starts from that state); (3) no two nodes share a grid
   /// cell, with cells recomputed from the states as floor(x_i * (1 / r_i)) (the
   /// grid's definition, see StateGrid::cell_of) and counted in a std::set
-  /// against the grid's own table. O(nodes * B) re-integrations: tests only.
+  /// against the grid's own table; (4) every node's rhs is eq. 3.6 recomputed
+  /// over its usable in-edges, and an unexpanded node has no dormant in-edge.
+  /// O(nodes * B) re-integrations: tests only.
   [[nodiscard]] std::string check_invariants() const {
     if (nodes_.empty()) return {};
     const Vec<S>& res = *settings_.grid_resolution;
@@ -208,6 +210,19 @@ class Sbmpo {
     }
     if (cells.size() != grid_.size()) return "grid holds " + std::to_string(grid_.size()) + " cells for " +
                                              std::to_string(cells.size()) + " nodes";
+    // (4) rhs is eq. 3.6 over the usable in-edges; an unexpanded node uses them all.
+    for (std::uint32_t v = 0; v < nodes_.size(); ++v) {
+      const Node& n = nodes_[v];
+      if (v == start_id || n.stale) continue;
+      const std::string id = v == goal_id ? std::string("goal") : "node " + std::to_string(v - first_real);
+      double rhs = infinity;
+      for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
+        const Edge& ed = edges_[e];
+        if (!n.expanded && !ed.usable) return id + ": unexpanded but in-edge " + std::to_string(e) + " is dormant";
+        if (ed.usable && !nodes_[ed.from].stale) rhs = std::min(rhs, nodes_[ed.from].g + ed.cost);
+      }
+      if (rhs != n.rhs) return id + ": rhs differs from eq. 3.6 over its usable in-edges";
+    }
     return {};
   }
 

@@ -3,6 +3,9 @@ include(Catch)
 
 add_library(sbmpc_catch_main OBJECT catch_main.cpp)
 target_link_libraries(sbmpc_catch_main PUBLIC Catch2::Catch2)
+# The same language level as the tests (Catch2 declares its std::string_view printer only from C++17;
+# clang 14 defaults to C++14, GCC 12 to C++17).
+target_compile_features(sbmpc_catch_main PUBLIC cxx_std_20)
 
 # One executable per area so the areas compile in parallel.
 # sbmpc_add_test(name [CORE] sources...): CORE tests need only the header-only core.

@@ -1,6 +1,7 @@
 // Collision world tests in FCL's style: small described scenarios with
 // analytically known answers, then seeded random agreement between the
 // fast path and the FCL reference path, allocation and thread checks.
+#include "world_errors.hpp"
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -134,22 +135,8 @@ TEST_CASE("world: invalid obstacles are rejected", "[collision]") {
   CHECK_NOTHROW(w2.add(Polygon{{V2(0, 0), V2(1, 0), V2(0, 1)}, 1, 0}));
 }
 
-namespace {
-/// what() of the std::invalid_argument World::add throws for `o`, or "" if none.
-std::string add_error(World& w, const Obstacle& o) {
-  try {
-    (void)w.add(o);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-/// The field part of "<field>: <reason>" ("" if not of that form).
-std::string field_of(const std::string& what) {
-  const auto colon = what.find(": ");
-  return colon == std::string::npos ? "" : what.substr(0, colon);
-}
-}  // namespace
+using world_errors::add_error;
+using world_errors::field_of;
 
 TEST_CASE("world: add errors name the scenario field", "[collision]") {
   const double nan = std::nan("");

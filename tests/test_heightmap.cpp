@@ -4,6 +4,7 @@
 // integration states, touching, the base and the skirts), exact equivalence
 // of a flat heightmap with a box, and seeded random agreement of the fast
 // path with the FCL reference (BVH mesh + inside probe), also deep inside.
+#include "world_errors.hpp"
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -107,22 +108,8 @@ TEST_CASE("heightmap: invalid terrain is rejected", "[collision][heightmap]") {
   CHECK(w.size() == 2);
 }
 
-namespace {
-/// what() of the std::invalid_argument World::add throws for `t`, or "" if none.
-std::string add_error(World& w, const Heightmap& t) {
-  try {
-    (void)w.add(t);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-/// The field part of "<field>: <reason>" ("" if not of that form).
-std::string field_of(const std::string& what) {
-  const auto colon = what.find(": ");
-  return colon == std::string::npos ? "" : what.substr(0, colon);
-}
-}  // namespace
+using world_errors::add_error;
+using world_errors::field_of;
 
 TEST_CASE("heightmap: add errors name the scenario field", "[collision][heightmap]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();

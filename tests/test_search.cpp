@@ -119,6 +119,17 @@ sbmpc::Settings<2> lattice_settings(int branching, int steps) {
   return s;
 }
 
+/// A random lattice query: start on the bottom row, goal (radius 1) on the top row.
+sbmpc::Problem<LatticeModel> random_lattice_problem(std::mt19937& rng, const LatticeModel& m) {
+  std::uniform_int_distribution<int> c(0, 30);
+  sbmpc::Problem<LatticeModel> pr;
+  pr.start = Vec<2>(c(rng), 0);
+  pr.goal = {Vec<2>(c(rng), 30), 1.0};
+  pr.state_bounds = m.default_state_bounds();
+  pr.input_bounds = m.default_input_bounds();
+  return pr;
+}
+
 /// Checks every property a returned plan must have; returns nothing, REQUIREs inside.
 template <class M, class W>
 void check_plan_executable(const M& model, const W& world, const sbmpc::Plan<M::state_dim, M::input_dim>& plan,
@@ -171,13 +182,8 @@ TEST_CASE("SBMPO cost equals Dijkstra's on the same explicit graph", "[search][o
     auto s = lattice_settings(12, steps);
     s.h_weight = h_weight;
     sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
-    sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
-    std::uniform_int_distribution<int> c(0, 30);
-    pr.start = Vec<2>(c(rng), 0);
-    pr.goal = {Vec<2>(c(rng), 30), 1.0};
+    const auto pr = random_lattice_problem(rng, m);
     if (!world.point_free(pr.start)) continue;
-    pr.state_bounds = m.default_state_bounds();
-    pr.input_bounds = m.default_input_bounds();
     const auto plan = planner.plan(pr);
     const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, steps, pr.state_bounds);
     if (std::isinf(oracle)) {
@@ -207,13 +213,8 @@ TEST_CASE("weighted search stays within the h_weight / g_weight bound", "[search
     auto s = lattice_settings(12, 3);
     s.g_weight = g_weight;
     sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
-    sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
-    std::uniform_int_distribution<int> c(0, 30);
-    pr.start = Vec<2>(c(rng), 0);
-    pr.goal = {Vec<2>(c(rng), 30), 1.0};
+    const auto pr = random_lattice_problem(rng, m);
     if (!world.point_free(pr.start)) continue;
-    pr.state_bounds = m.default_state_bounds();
-    pr.input_bounds = m.default_input_bounds();
     const auto plan = planner.plan(pr);
     const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, 3, pr.state_bounds);
     if (std::isinf(oracle)) continue;

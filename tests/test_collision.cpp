@@ -517,8 +517,10 @@ TEST_CASE("world: fast path agrees with FCL on seeded random queries", "[collisi
   // Set SBMPC_COLLISION_QUERIES for a long run (CI) and SBMPC_COLLISION_SEED to replay.
   const std::size_t queries = env_count("SBMPC_COLLISION_QUERIES", 4000);
   const std::uint64_t seed = env_count("SBMPC_COLLISION_SEED", 20110405);
-  // Allowed: contact distance within `band` of the vehicle radius (SBMPC_COLLISION_BAND_NM overrides, in nm).
-  const double band = 1e-9 * static_cast<double>(env_count("SBMPC_COLLISION_BAND_NM", 1000));
+  // Allowed: contact distance within `band` of the vehicle radius (SBMPC_COLLISION_BAND_NM overrides, in nm):
+  // FCL's GJK tolerance (1e-6) plus its thin query capsule (World::thin_radius, 1e-7). With exactly 1e-6,
+  // one bisected near-contact query of the clang build fell 1e-7 outside.
+  const double band = 1e-9 * static_cast<double>(env_count("SBMPC_COLLISION_BAND_NM", 1100));
 
   for (const int dim : {2, 3}) {
     for (const double radius : {0.0, 0.25}) {

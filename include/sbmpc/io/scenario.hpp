@@ -89,12 +89,18 @@ class Scenario {
   }
   /// The typed scenario of model M. \throws std::bad_variant_access for another model.
   template <DynamicsModel M>
-  [[nodiscard]] const TypedScenario<M>& as() const {
+  [[nodiscard]] const TypedScenario<M>& as() const& {
     return std::get<TypedScenario<M>>(v_);
   }
   template <DynamicsModel M>
-  [[nodiscard]] TypedScenario<M>& as() {
+  [[nodiscard]] TypedScenario<M>& as() & {
     return std::get<TypedScenario<M>>(v_);
+  }
+  /// On a temporary (`load_scenario(path).as<M>()`): the typed scenario by value,
+  /// so no reference into the destroyed Scenario can be kept.
+  template <DynamicsModel M>
+  [[nodiscard]] TypedScenario<M> as() && {
+    return std::get<TypedScenario<M>>(std::move(v_));
   }
 
   [[nodiscard]] const ScenarioInfo& info() const {

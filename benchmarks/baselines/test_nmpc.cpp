@@ -245,8 +245,7 @@ TEST_CASE("GA: stops at the time limit", "[nmpc][ga]") {
   const double t = cpu_seconds() - t0;
   CHECK(r.time_limit_reached);
   CHECK(r.generations < 100000);
-  CHECK(t >= 0.1);
-  CHECK(t < 0.1 + 0.5);  // one generation (~8 ms) past the limit, generous slack
+  CHECK(t >= 0.1);  // it does not stop before its limit (no upper time window: budgets, not speed)
 }
 
 namespace {

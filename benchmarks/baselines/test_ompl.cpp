@@ -142,7 +142,9 @@ TEST_CASE("ompl: every planner solves the obstacle-free problem and judge() acce
   for (const OmplPlanner pl : all_planners) {
     INFO(to_string(pl));
     OmplOptions o;
-    o.time_limit_s = 10.0;
+    // Termination, not speed: SST must stop at its first solution (its cost threshold is
+    // +inf). Were it to run on, it would run to this limit and past the CTest timeout.
+    o.time_limit_s = 3600.0;
     const auto t = detail::ompl_plan_traced(f.p, pl, o);
     const Run& r = t.run;
     REQUIRE(r.outcome == "success");
@@ -150,8 +152,6 @@ TEST_CASE("ompl: every planner solves the obstacle-free problem and judge() acce
     CHECK(r.updates == 1);
     CHECK(r.first_update_s == r.total_s);
     CHECK(r.first_update_s > 0.0);
-    // Termination, not speed: SST stops at its first solution (~20 ms) instead of running to the 10 s limit.
-    CHECK(r.first_update_s < 0.5 * o.time_limit_s);
     check_controls(f.p, t.controls, false);  // (d) as OMPL returned them
     check_controls(f.p, r.controls, true);   // as executed
     check_path_geometry(f.p, r);

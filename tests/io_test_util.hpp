@@ -233,6 +233,46 @@ inline json controls_doc(const std::vector<std::pair<double, std::vector<double>
   return j;
 }
 
+/// Two results agree field by field: with `whole_file` every field (a file's
+/// round trip: timing, integrator, times and the simulation report too),
+/// without it what two planner runs must share (controls, trajectory states,
+/// cost, search statistics).
+inline void check_same_result(const io::Result& a, const io::Result& b, bool whole_file) {
+  CHECK(a.scenario == b.scenario);
+  CHECK(a.model == b.model);
+  CHECK(a.status == b.status);
+  if (whole_file) {
+    CHECK(a.integrator == b.integrator);
+    CHECK(a.integration_step == b.integration_step);
+  }
+  CHECK(a.cost == b.cost);
+  CHECK(a.path_length == b.path_length);
+  if (whole_file) CHECK(a.planning_time_s == b.planning_time_s);
+  CHECK(a.expansions == b.expansions);
+  CHECK(a.nodes == b.nodes);
+  REQUIRE(a.controls.size() == b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) {
+    if (whole_file) CHECK(a.controls[i].t == b.controls[i].t);
+    CHECK(a.controls[i].duration == b.controls[i].duration);
+    CHECK(a.controls[i].input == b.controls[i].input);
+  }
+  REQUIRE(a.trajectory.size() == b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    if (whole_file) CHECK(a.trajectory[i].t == b.trajectory[i].t);
+    CHECK(a.trajectory[i].state == b.trajectory[i].state);
+  }
+  if (!whole_file) return;
+  REQUIRE(a.simulation.has_value() == b.simulation.has_value());
+  if (a.simulation) {
+    CHECK(a.simulation->goal_reached == b.simulation->goal_reached);
+    REQUIRE(a.simulation->violation.has_value() == b.simulation->violation.has_value());
+    if (a.simulation->violation) {
+      CHECK(a.simulation->violation->t == b.simulation->violation->t);
+      CHECK(a.simulation->violation->kind == b.simulation->violation->kind);
+    }
+  }
+}
+
 /// The public scenario families (tests/data/scenarios/*), every file.
 inline std::vector<fs::path> public_scenario_files() {
   std::vector<fs::path> out;

@@ -29,38 +29,6 @@ io::Result sample_result() {
   return r;
 }
 
-void check_same(const io::Result& a, const io::Result& b) {
-  CHECK(a.scenario == b.scenario);
-  CHECK(a.model == b.model);
-  CHECK(a.status == b.status);
-  CHECK(a.integrator == b.integrator);
-  CHECK(a.integration_step == b.integration_step);
-  CHECK(a.cost == b.cost);
-  CHECK(a.path_length == b.path_length);
-  CHECK(a.planning_time_s == b.planning_time_s);
-  CHECK(a.expansions == b.expansions);
-  CHECK(a.nodes == b.nodes);
-  REQUIRE(a.controls.size() == b.controls.size());
-  for (std::size_t i = 0; i < a.controls.size(); ++i) {
-    CHECK(a.controls[i].t == b.controls[i].t);
-    CHECK(a.controls[i].duration == b.controls[i].duration);
-    CHECK(a.controls[i].input == b.controls[i].input);
-  }
-  REQUIRE(a.trajectory.size() == b.trajectory.size());
-  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
-    CHECK(a.trajectory[i].t == b.trajectory[i].t);
-    CHECK(a.trajectory[i].state == b.trajectory[i].state);
-  }
-  REQUIRE(a.simulation.has_value() == b.simulation.has_value());
-  if (a.simulation) {
-    CHECK(a.simulation->goal_reached == b.simulation->goal_reached);
-    REQUIRE(a.simulation->violation.has_value() == b.simulation->violation.has_value());
-    if (a.simulation->violation) {
-      CHECK(a.simulation->violation->t == b.simulation->violation->t);
-      CHECK(a.simulation->violation->kind == b.simulation->violation->kind);
-    }
-  }
-}
 
 }  // namespace
 
@@ -83,20 +51,20 @@ TEST_CASE("result: JSON has exactly the format's fields, in order", "[io][result
 
 TEST_CASE("result: exact round trip (strings and files)", "[io][result]") {
   io::Result r = sample_result();
-  check_same(r, io::parse_result(io::result_to_json(r)));
+  check_same_result(r, io::parse_result(io::result_to_json(r)), true);
 
   r.status = io::ResultStatus::simulated;
   r.simulation = io::SimulationReport{io::Violation{0.30000000000000004, io::ViolationKind::state_bounds}, true};
-  check_same(r, io::parse_result(io::result_to_json(r)));
+  check_same_result(r, io::parse_result(io::result_to_json(r)), true);
   r.simulation = io::SimulationReport{std::nullopt, false};
   const json j = json::parse(io::result_to_json(r));
   CHECK(j["violation"].is_null());
   CHECK(j["goal_reached"] == false);
-  check_same(r, io::parse_result(io::result_to_json(r)));
+  check_same_result(r, io::parse_result(io::result_to_json(r)), true);
 
   const fs::path dir = scratch_dir("result_rt");
   io::write_result(r, dir / "r.json");
-  check_same(r, io::load_result(dir / "r.json"));
+  check_same_result(r, io::load_result(dir / "r.json"), true);
   // A result file is a valid control file.
   const io::ControlSequence cs = io::load_controls(dir / "r.json", 2);
   CHECK(cs.integrator == sbmpc::Integrator::rk4);

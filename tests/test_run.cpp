@@ -22,23 +22,6 @@ using sbmpc::models::NpsAuv2Full;
 
 namespace {
 
-/// Controls, trajectory and search statistics of two results are identical.
-void check_same_plan(const io::Result& a, const io::Result& b) {
-  CHECK(a.scenario == b.scenario);
-  CHECK(a.model == b.model);
-  CHECK(a.status == b.status);
-  CHECK(a.cost == b.cost);
-  CHECK(a.path_length == b.path_length);
-  CHECK(a.expansions == b.expansions);
-  CHECK(a.nodes == b.nodes);
-  REQUIRE(a.controls.size() == b.controls.size());
-  for (std::size_t i = 0; i < a.controls.size(); ++i) {
-    CHECK(a.controls[i].duration == b.controls[i].duration);
-    CHECK(a.controls[i].input == b.controls[i].input);
-  }
-  REQUIRE(a.trajectory.size() == b.trajectory.size());
-  for (std::size_t i = 0; i < a.trajectory.size(); ++i) CHECK(a.trajectory[i].state == b.trajectory[i].state);
-}
 
 /// A public scenario with a budget in expansions (deterministic), not seconds.
 io::Scenario budgeted(const char* family, const char* id, std::size_t max_expansions = 100000) {
@@ -156,12 +139,12 @@ TEST_CASE("run: ScenarioPlanner reuses its workspace across scenarios and models
     INFO(s.model() << " " << s.name());
     const io::Result reused = planner.plan(s);
     const io::Result fresh = io::plan_scenario(s);
-    check_same_plan(reused, fresh);
+    check_same_result(reused, fresh, false);
     successes += reused.status == io::ResultStatus::success ? 1 : 0;
   }
   CHECK(successes == batch.size());
   // And again in reverse order on the same (now warm) planner.
-  for (auto it = batch.rbegin(); it != batch.rend(); ++it) check_same_plan(planner.plan(*it), io::plan_scenario(*it));
+  for (auto it = batch.rbegin(); it != batch.rend(); ++it) check_same_result(planner.plan(*it), io::plan_scenario(*it), false);
   // plan_plan gives the core's Plan of the same search.
   const auto plan = planner.plan_plan(batch[0].as<Kinematic2D>());
   const io::Result r = io::plan_scenario(batch[0]);
@@ -181,7 +164,7 @@ TEST_CASE("run: a warm ScenarioPlanner allocates no more than a fresh one", "[io
   const long f0 = sbmpc_test::allocation_count();
   const io::Result fresh = io::plan_scenario(s);
   const long fresh_allocs = sbmpc_test::allocation_count() - f0;
-  check_same_plan(warm, fresh);
+  check_same_result(warm, fresh, false);
   INFO("warm " << warm_allocs << " allocations, fresh " << fresh_allocs);
   CHECK(warm_allocs <= fresh_allocs);
   CHECK(warm_allocs < fresh_allocs / 2);  // the pools, heap and grid are kept, not rebuilt

@@ -722,6 +722,18 @@ sbmpc::Plan<3, 2> free_plan(const sbmpc::Problem<K2>& pr, const sbmpc::Settings<
   return plan;
 }
 
+/// Plan around `world` and check the plan: replay, bounds, brute force along every
+/// segment (the last one included) and verify_plan().
+template <class W>
+void plan_and_verify(const W& world, const sbmpc::Problem<K2>& pr, const sbmpc::Settings<3>& s) {
+  const K2 m;
+  sbmpc::Sbmpo<K2, W> planner(m, world, s);
+  const auto plan = planner.plan(pr);
+  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
+  check_plan_executable(m, world, plan, pr, s);
+  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+}
+
 /// Indices i of the segments trajectory[i-1] -> trajectory[i] that `world` blocks.
 template <class W>
 std::vector<std::size_t> blocked_segments(const W& world, const sbmpc::Plan<3, 2>& plan) {
@@ -797,11 +809,7 @@ TEST_CASE("collision rule: the step that enters the goal region is segment-check
   const auto hit = blocked_segments(world, straight);
   REQUIRE(hit.size() == 1);
   REQUIRE(hit.front() == straight.trajectory.size() - 1);  // the free-space path enters through it
-  sbmpc::Sbmpo<K2, Circles> planner(m, world, s);
-  const auto plan = planner.plan(pr);
-  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
-  check_plan_executable(m, world, plan, pr, s);  // brute force along every segment, the last one included
-  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+  plan_and_verify(world, pr, s);
 }
 
 TEST_CASE("collision rule: the first step from the start is segment-checked", "[search][collision]") {
@@ -819,11 +827,7 @@ TEST_CASE("collision rule: the first step from the start is segment-checked", "[
   const auto hit = blocked_segments(world, straight);
   REQUIRE(hit.size() == 1);
   REQUIRE(hit.front() == 1);
-  sbmpc::Sbmpo<K2, Circles> planner(m, world, s);
-  const auto plan = planner.plan(pr);
-  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
-  check_plan_executable(m, world, plan, pr, s);
-  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+  plan_and_verify(world, pr, s);
 }
 
 TEST_CASE("collision rule: a step grazing a yawed box corner is blocked (exact geometry)", "[search][collision]") {
@@ -848,9 +852,5 @@ TEST_CASE("collision rule: a step grazing a yawed box corner is blocked (exact g
   REQUIRE(hit.size() == 1);
   REQUIRE(hit.front() == i);  // only that step, and only through its interior
   for (const auto& pt : straight.trajectory) REQUIRE(world.point_free(Vec<2>(pt.state.head<2>())));
-  sbmpc::Sbmpo<K2, YawedRects> planner(m, world, s);
-  const auto plan = planner.plan(pr);
-  INFO(sbmpc::to_string(plan.status) << " after " << plan.expansions << " expansions");
-  check_plan_executable(m, world, plan, pr, s);
-  REQUIRE(sbmpc::verify_plan(m, world, pr, s, plan));
+  plan_and_verify(world, pr, s);
 }

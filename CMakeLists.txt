@@ -48,6 +48,7 @@ add_library(sbmpc
   src/io/atomic_file.cpp
   src/io/result.cpp
   src/io/run.cpp
+  src/io/closed_loop.cpp
 )
 add_library(sbmpc::sbmpc ALIAS sbmpc)
 target_compile_features(sbmpc PUBLIC cxx_std_20)

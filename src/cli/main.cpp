@@ -3,6 +3,7 @@
 //   sbmpc plan SCENARIO.json [-o RESULT.json]
 //   sbmpc batch FILES... --out DIR [--jobs N]
 //   sbmpc simulate SCENARIO.json --controls FILE.json [-o OUT.json]
+//   sbmpc run SCENARIO.json [-o RUN.json]
 //
 // Exit status: 0 success (plan: status success; simulate: it ran; batch: every
 // scenario planned with status success), 1 planned without success (no_path /
@@ -26,6 +27,7 @@
 #include <mutex>
 #include <numeric>
 #include <optional>
+#include <sbmpc/io/closed_loop.hpp>
 #include <sbmpc/io/result.hpp>
 #include <type_traits>
 #include <sbmpc/io/run.hpp>
@@ -131,6 +133,31 @@ int cmd_simulate(const std::string& scenario_path, const std::string& controls_p
   }
   if (!quiet) std::cerr << "sbmpc: " << describe(result) << '\n';
   return exit_success;
+}
+
+// ---------------------------------------------------------------------------
+// run (closed loop)
+// ---------------------------------------------------------------------------
+int cmd_run(const std::string& scenario_path, const std::string& out, bool quiet) {
+  io::RunOutcome run;
+  try {
+    run = io::run_scenario(io::load_scenario(scenario_path));
+  } catch (const io::ScenarioError& e) {
+    print_error(scenario_path, e.what());
+    return exit_bad_input;
+  } catch (const std::invalid_argument& e) {
+    print_error(scenario_path, e.what());
+    return exit_bad_input;
+  }
+  try {
+    if (out.empty() || out == "-") std::cout << run.json << std::flush;
+    else io::write_run(run, out);
+  } catch (const std::exception& e) {
+    print_error("-o", e.what());
+    return exit_bad_input;
+  }
+  if (!quiet) std::cerr << "sbmpc: run " << scenario_path << ": " << sbmpc::control::to_string(run.status) << '\n';
+  return run.status == sbmpc::control::RunStatus::goal_reached ? exit_success : exit_not_success;
 }
 
 // ---------------------------------------------------------------------------
@@ -388,6 +415,12 @@ int run(int argc, char** argv) {
       ->required();
   sim->add_option("-o,--output", sim_out, "Output result file (default: JSON on stdout)");
 
+  std::string run_scenario_path, run_out;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Run a scenario's closed loop (receding-horizon SBMPC); exit 0 goal_reached, 1 other ends, 2 rejected");
+  run_cmd->add_option("scenario", run_scenario_path, "Scenario file with loop.max_time (sbmpc-scenario/1)")->required();
+  run_cmd->add_option("-o,--output", run_out, "Run file, sbmpc-run/1 (default: JSON on stdout)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -398,6 +431,7 @@ int run(int argc, char** argv) {
   if (plan->parsed()) return cmd_plan(plan_scenario_path, plan_out, quiet);
   if (batch->parsed()) return cmd_batch(batch_files, batch_out, batch_jobs, quiet);
   if (sim->parsed()) return cmd_simulate(sim_scenario_path, sim_controls, sim_out, quiet);
+  if (run_cmd->parsed()) return cmd_run(run_scenario_path, run_out, quiet);
   return exit_bad_input;  // unreachable: require_subcommand(1)
 }
 

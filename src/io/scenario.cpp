@@ -12,6 +12,7 @@
 #include <utility>
 #include <variant>
 
+#include "closed_loop_fields.hpp"
 #include "json_detail.hpp"
 
 namespace sbmpc::io {
@@ -340,6 +341,7 @@ Scenario parse_typed(const json& doc, std::string name) {
       s.info.obstacles.push_back(parse_obstacle((*obs)[i], index_path("obstacles", i), P));
   }
   s.settings = parse_planner(member(doc, "planner"), s.model);
+  s.loop = detail::parse_closed_loop<P, M>(doc, s.info.obstacles.size());
   return make_scenario(std::move(s));
 }
 
@@ -468,6 +470,7 @@ std::string typed_to_json(const TypedScenario<M>& s) {
   for (const auto& o : s.info.obstacles) obs.push_back(obstacle_json(o, M::position_dim));
   j["obstacles"] = std::move(obs);
   j["planner"] = planner_json(s.model, s.settings);
+  detail::closed_loop_json(s.loop, j);
   return j.dump() + "\n";
 }
 

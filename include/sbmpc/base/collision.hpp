@@ -8,6 +8,13 @@
 ///    sphere swept along the straight segment a -> b (two consecutive
 ///    integration states) touches no obstacle.
 /// Queries must be const and safe to call concurrently from several planners.
+///
+/// A *timed* checker (TimedCollisionChecker) also answers at given times, for
+/// worlds whose obstacles move (section 5.2): `point_free(p, t)` and
+/// `segment_free(a, b, t0, t1)`, the vehicle moving from a at time t0 to b at
+/// t1. SBMPO then gives each node the time of its exact path (the start's
+/// time plus the durations of the edges leading to it) and checks every
+/// integration step at its time span.
 #include <sbmpc/base/types.hpp>
 
 #include <concepts>
@@ -19,6 +26,13 @@ concept CollisionChecker = requires(const C& c, const Vec<P>& a, const Vec<P>& b
   { c.point_free(a) } -> std::convertible_to<bool>;
   { c.segment_free(a, b) } -> std::convertible_to<bool>;
 };
+
+template <class C, int P>
+concept TimedCollisionChecker =
+    CollisionChecker<C, P> && requires(const C& c, const Vec<P>& a, const Vec<P>& b, double t0, double t1) {
+      { c.point_free(a, t0) } -> std::convertible_to<bool>;
+      { c.segment_free(a, b, t0, t1) } -> std::convertible_to<bool>;
+    };
 
 /// Obstacle-free space: every query succeeds.
 struct FreeSpace {

@@ -13,6 +13,9 @@ struct Problem {
   Goal<M::position_dim> goal{};
   Bounds<M::state_dim> state_bounds{};
   Bounds<M::input_dim> input_bounds{};
+  /// Time of the start [s]: the clock of a timed checker (moving obstacles).
+  /// Plans' control times stay relative to the start (the first control at t = 0).
+  double start_time = 0.0;
 };
 
 /// A problem with the model's default bounds (Tables 4.5 / 4.6).

@@ -34,6 +34,16 @@
 ///  - Changes of the world (obstacles added or removed) are applied with
 ///    on_world_changed(): edges near the change are re-derived and LPA*
 ///    UpdateVertex repairs g/rhs; replan() then continues the search.
+///  - With a timed checker (TimedCollisionChecker: moving obstacles) every
+///    node also holds the time of its exact path, start_time plus the
+///    durations of the edges to it; each integration step is checked over
+///    its time span, and an in-edge is usable at an expanded node only when
+///    it reaches the node's state at the node's time.
+///  - Receding horizon (Algorithm 1): reroot() makes the node the vehicle
+///    reached the new start, keeping the subtree of the search below it
+///    (its states, edges and costs stay exact, so plans still replay bit for
+///    bit); nodes only reachable through other branches are dropped, nodes
+///    that kept-expanded nodes lead to are re-derived from those edges.
 /// The workspace (node and edge pools, heap, grid) is owned by the planner
 /// and reused by the next plan(): no allocation per expansion once warm.
 /// One planner per thread; models and checkers may be shared between planners.
@@ -48,6 +58,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -76,6 +87,8 @@ class Sbmpo {
   using Region = Eigen::AlignedBox<double, P>;
 
   using Problem = sbmpc::Problem<M>;
+  /// True when the checker answers at given times (moving obstacles).
+  static constexpr bool timed = TimedCollisionChecker<Checker, P>;
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
   /// \param settings an empty grid_resolution takes the model's grid (default_settings(model)).
@@ -129,6 +142,154 @@ class Sbmpo {
       rederive_edges(v);
     }
     drain_pending();
+  }
+
+  /// Receding-horizon reuse (Algorithm 1, section 5.2): the vehicle has
+  /// executed the first control of the last plan exactly and sits at the
+  /// node whose exact state is `x` (and, with a timed checker, whose time is
+  /// `t`). That node becomes the start; its subtree in the best-predecessor
+  /// tree is kept with its edges, states and times (path costs recomputed
+  /// from the new root, so g stays exact), nodes reached only through other
+  /// branches are dropped, and nodes that kept expanded nodes have edges to
+  /// are kept unexpanded and take the best of those edges' states. Call
+  /// on_obstacles_added() / on_world_changed() for what was sensed meanwhile, then replan().
+  /// \return the number of nodes kept (>= 1), or 0 when no node holds exactly
+  /// `x` at `t` (a disturbed state: plan() afresh from it).
+  [[nodiscard]] std::size_t reroot(const State& x, double t) {
+    if (nodes_.empty()) return 0;
+    const std::uint32_t r = grid_.find(grid_.cell_of(x));
+    if (r == StateGrid<S>::npos || !(nodes_[r].x == x)) return 0;
+    if (timed && nodes_[r].t != t) return 0;
+    // Membership: 1 = in r's subtree (its best chain passes r), 2 = not, 3 = target of a kept edge.
+    auto& mark = mark_;
+    mark.assign(nodes_.size(), 0);
+    mark[r] = 1;
+    auto& chain = scratch_;
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) {
+      chain.clear();
+      std::uint32_t w = v;
+      while (mark[w] == 0) {
+        chain.push_back(w);
+        const std::uint32_t e = nodes_[w].best_in;
+        if (w == start_id || e == npos) break;
+        w = edges_[e].from;
+      }
+      const std::uint8_t m = mark[w] == 1 ? 1 : 2;
+      for (const std::uint32_t c : chain) mark[c] = m;
+    }
+    if (mark[r] != 1 || (r != start_id && mark[start_id] == 1)) return 0;
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) {
+      if (mark[v] != 1 || !nodes_[v].expanded) continue;
+      for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out)
+        if (edges_[e].to != goal_id && mark[edges_[e].to] != 1) mark[edges_[e].to] = 3;
+    }
+    // New ids: the goal 0, the root 1, then the kept and the touched nodes in order.
+    auto& remap = remap_;
+    remap.assign(nodes_.size(), npos);
+    auto& nodes = spare_nodes_;
+    nodes.clear();
+    Node goal;
+    goal.x = x;  // unused: the goal is virtual
+    nodes.push_back(goal);
+    remap[goal_id] = goal_id;
+    auto take = [&](std::uint32_t v) {
+      remap[v] = static_cast<std::uint32_t>(nodes.size());
+      Node n;
+      n.x = nodes_[v].x;
+      n.t = nodes_[v].t;
+      n.h = nodes_[v].h;
+      n.reach = nodes_[v].reach;
+      n.expanded = mark[v] == 1 && nodes_[v].expanded;
+      nodes.push_back(n);
+    };
+    take(r);
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v)
+      if (v != r && mark[v] != 2) take(v);
+    std::size_t kept = 0;
+    auto& edges = spare_edges_;
+    edges.clear();
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) {
+      if (mark[v] == 1) ++kept;
+      if (mark[v] != 1 || !nodes_[v].expanded) continue;
+      for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out) {
+        const Edge& old = edges_[e];
+        const auto id = static_cast<std::uint32_t>(edges.size());
+        Edge ed = old;
+        ed.from = remap[old.from];
+        ed.to = remap[old.to];
+        Node& target = nodes[ed.to];
+        ed.usable = !target.expanded || same_arrival(ed, target);
+        ed.prev_in = ed.prev_out = npos;
+        ed.next_in = target.first_in;
+        ed.next_out = nodes[ed.from].first_out;
+        edges.push_back(ed);
+        if (ed.next_in != npos) edges[ed.next_in].prev_in = id;
+        target.first_in = id;
+        if (ed.next_out != npos) edges[ed.next_out].prev_out = id;
+        nodes[ed.from].first_out = id;
+        if (mark[old.to] == 1 && nodes_[old.to].best_in == e) target.best_in = id;
+      }
+    }
+    nodes_.swap(nodes);
+    edges_.swap(edges);
+    free_edge_ = npos;
+    problem_.start = x;
+    problem_.start_time = t;
+    // Path costs from the new root along the kept tree (parents first: follow the chain up).
+    Node& root = nodes_[start_id];
+    root.rhs = 0.0;
+    root.g = root.expanded ? 0.0 : infinity;
+    auto& order = scratch_;
+    for (std::uint32_t v = first_real + 1; v < nodes_.size(); ++v) {
+      Node& n = nodes_[v];
+      if (!n.expanded || n.best_in == npos || std::isfinite(n.g)) continue;
+      order.clear();
+      for (std::uint32_t w = v; w != start_id && nodes_[w].best_in != npos && !std::isfinite(nodes_[w].g);
+           w = edges_[nodes_[w].best_in].from)
+        order.push_back(w);
+      for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        Node& c = nodes_[*it];
+        const Edge& ed = edges_[c.best_in];
+        c.g = nodes_[ed.from].g + ed.cost;
+      }
+    }
+    for (std::uint32_t v = first_real + 1; v < nodes_.size(); ++v)
+      if (!nodes_[v].expanded) nodes_[v].g = infinity;
+    grid_.clear();
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) grid_.find_or_insert(grid_.cell_of(nodes_[v].x), v);
+    heap_.clear();
+    pending_.clear();
+    for (std::uint32_t v = 0; v < nodes_.size(); ++v) update_vertex(v);
+    return kept;
+  }
+
+  /// Latest node time in the graph (start_time without a timed checker's
+  /// nodes): the horizon over which moving obstacles affect the graph.
+  [[nodiscard]] double latest_node_time() const {
+    double t = problem_.start_time;
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) t = std::max(t, nodes_[v].t);
+    return t;
+  }
+
+  /// Obstacles were only added, inside `region` (their bounds inflated by the
+  /// vehicle radius; for a moving obstacle the box it sweeps over the graph's
+  /// time span, see latest_node_time()). Cheaper than on_world_changed():
+  /// an addition can only block existing edges, so only expanded nodes whose
+  /// out-edges come within `region` are re-derived (each node keeps the
+  /// farthest distance its valid edges reach from its position). Call replan() afterwards.
+  /// \return the number of nodes re-derived.
+  std::size_t on_obstacles_added(const Region& region) {
+    if (nodes_.empty()) return 0;
+    std::size_t count = 0;
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) {
+      const Node& n = nodes_[v];
+      if (!n.expanded || n.first_out == npos) continue;
+      if (region.exteriorDistance(model_->position(n.x)) > n.reach) continue;
+      rederive_edges(v);
+      ++count;
+    }
+    drain_pending();
+    return count;
   }
 
   /// Continue the search on the current graph (after plan() or on_world_changed()).
@@ -192,6 +353,7 @@ class Sbmpo {
         const Edge& e = edges_[n.best_in];
         if (e.to != v) return id + ": best in-edge does not point to it";
         if (!(e.end == n.x)) return id + ": state differs from its best in-edge's end state";
+        if (timed && e.t_end != n.t) return id + ": time differs from its best in-edge's arrival time";
       }
       std::vector<double> cell(static_cast<std::size_t>(S));
       for (int i = 0; i < S; ++i)
@@ -202,7 +364,7 @@ class Sbmpo {
       for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
         const Edge& ed = edges_[e];
         if (ed.from != v) return id + ": out-edge list holds an edge of another node";
-        const Rollout r = rollout(n.x, ed.sample);
+        const Rollout r = rollout(n.x, n.t, ed.sample);
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
         if (!(r.end == ed.end) || r.steps != ed.steps || r.cost != ed.cost)
           return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
@@ -234,6 +396,8 @@ class Sbmpo {
 
   struct Node {
     State x;
+    double t = 0.0;  ///< time of x along the node's best path (used by timed checkers)
+    double reach = 0.0;  ///< farthest distance of its valid out-edges' positions from its position
     double g = infinity;
     double rhs = infinity;
     double h = 0.0;
@@ -251,6 +415,7 @@ class Sbmpo {
     std::uint32_t prev_in = npos, next_in = npos, prev_out = npos, next_out = npos;
     bool usable = true;        ///< takes part in rhs: target unexpanded, or end == target state
     State end = State::Zero(); ///< exact state reached
+    double t_end = 0.0;        ///< time it is reached (source time + steps * integration_step)
   };
   /// Outcome of integrating one sample from a state (Alg. 3 lines 3-9).
   struct Rollout {
@@ -259,6 +424,8 @@ class Sbmpo {
     std::uint32_t steps = 0;
     double cost = 0.0;
     State end = State::Zero();
+    double t_end = 0.0;
+    double extent = 0.0;  ///< farthest distance of the edge's positions from the first
   };
 
   void reset(const Problem& problem) {
@@ -279,13 +446,14 @@ class Sbmpo {
     nodes_.push_back(goal);
     Node start;
     start.x = problem.start;
+    start.t = problem.start_time;
     start.rhs = 0.0;
     start.h = heuristic_.estimate(*model_, start.x, problem_.goal);
     nodes_.push_back(start);
     grid_.find_or_insert(grid_.cell_of(start.x), start_id);
     if (problem_.goal.contains(model_->position(start.x))) {
       // Start already in the goal region: the empty plan.
-      add_edge(start_id, goal_id, 0, 0, 0.0, start.x);
+      add_edge(start_id, goal_id, 0, 0, 0.0, start.x, start.t);
       update_vertex(goal_id);
     }
     update_vertex(start_id);
@@ -356,7 +524,7 @@ class Sbmpo {
       n.rhs = rhs;
       if (best != n.best_in) {
         n.best_in = best;
-        if (best != npos) set_state(v, edges_[best].end);
+        if (best != npos) set_state(v, edges_[best].end, edges_[best].t_end);
       }
     }
     if (n.g != n.rhs) heap_.push_or_update(v, key(n));
@@ -366,9 +534,11 @@ class Sbmpo {
   /// A node takes the state its best incoming edge reaches (Fig. 3.7 replacement).
   /// Only unexpanded nodes get here with a different state (expanded nodes'
   /// usable in-edges all end at their state), so no out-edge depends on it.
-  void set_state(std::uint32_t v, const State& x) {
+  void set_state(std::uint32_t v, const State& x, double t) {
     Node& n = nodes_[v];
-    if (x == n.x) return;
+    const bool same_time = !timed || t == n.t;
+    n.t = t;
+    if (x == n.x && same_time) return;
     ++stats_.state_changes;
     n.x = x;
     n.h = v == goal_id ? 0.0 : heuristic_.estimate(*model_, x, problem_.goal);
@@ -416,17 +586,18 @@ class Sbmpo {
   // --- Algorithm 3 -----------------------------------------------------------
   /// Integrate sample `s` from `x` for one control period, checking bounds, the
   /// model guard and the swept segment at every step; stop early in the goal.
-  [[nodiscard]] Rollout rollout(const State& x0, std::uint32_t s) const {
-    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, s)
-                                                     : rollout<Integrator::rk4>(x0, s);
+  [[nodiscard]] Rollout rollout(const State& x0, double t0, std::uint32_t s) const {
+    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, t0, s)
+                                                     : rollout<Integrator::rk4>(x0, t0, s);
   }
   template <Integrator Method>
-  [[nodiscard]] Rollout rollout(const State& x0, std::uint32_t s) const {
+  [[nodiscard]] Rollout rollout(const State& x0, double t0, std::uint32_t s) const {
     Rollout r;
     const Input& u = samples_[s];
     const double dt = settings_.integration_step;
     State x = x0;
     Position p = model_->position(x);
+    const Position p0 = p;
     for (std::uint32_t k = 1; k <= steps_per_edge_; ++k) {
       const State xn = integrate_step<Method>(*model_, x, u, dt);
       if (!problem_.state_bounds.contains(xn)) return r;
@@ -434,8 +605,13 @@ class Sbmpo {
         if (!model_->valid(xn)) return r;
       }
       const Position pn = model_->position(xn);
-      if (!checker_->segment_free(p, pn)) return r;
+      if constexpr (timed) {
+        if (!checker_->segment_free(p, pn, t0 + (k - 1) * dt, t0 + k * dt)) return r;
+      } else {
+        if (!checker_->segment_free(p, pn)) return r;
+      }
       r.cost += cost_.step_cost(*model_, x, xn, u, dt);
+      r.extent = std::max(r.extent, (pn - p0).squaredNorm());  // squared until the end
       x = xn;
       p = pn;
       if (problem_.goal.contains(pn)) {
@@ -447,6 +623,8 @@ class Sbmpo {
     if (!r.goal) r.steps = steps_per_edge_;
     r.valid = true;
     r.end = x;
+    r.t_end = t0 + r.steps * dt;
+    r.extent = std::sqrt(r.extent);
     return r;
   }
 
@@ -461,6 +639,7 @@ class Sbmpo {
     if (w == fresh) {
       Node n;
       n.x = r.end;
+      n.t = r.t_end;
       n.h = heuristic_.estimate(*model_, r.end, problem_.goal);
       nodes_.push_back(n);
     }
@@ -470,15 +649,17 @@ class Sbmpo {
   void generate_neighbors(std::uint32_t v) {
     // From now on only in-edges reaching exactly this state define rhs.
     for (std::uint32_t e = nodes_[v].first_in; e != npos; e = edges_[e].next_in)
-      edges_[e].usable = e == nodes_[v].best_in || edges_[e].end == nodes_[v].x;
+      edges_[e].usable = e == nodes_[v].best_in || same_arrival(edges_[e], nodes_[v]);
     nodes_[v].expanded = true;
+    nodes_[v].reach = 0.0;
     const auto own_cell = grid_.cell_of(nodes_[v].x);
     for (std::uint32_t s = 0; s < samples_.size(); ++s) {
-      const Rollout r = rollout(nodes_[v].x, s);
+      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, s);
       if (!r.valid) continue;
+      nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end);
+      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end);
     }
     ++stats_.generations;
   }
@@ -486,11 +667,13 @@ class Sbmpo {
   /// Re-derive node v's out-edges after a world change; update changed targets.
   void rederive_edges(std::uint32_t v) {
     const auto own_cell = grid_.cell_of(nodes_[v].x);
+    nodes_[v].reach = 0.0;
     for (std::uint32_t s = 0; s < samples_.size(); ++s) {
       std::uint32_t old = npos;
       for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out)
         if (edges_[e].sample == s) old = e;
-      const Rollout r = rollout(nodes_[v].x, s);
+      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, s);
+      if (r.valid) nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       if (old != npos) {
         if (r.valid && r.steps == edges_[old].steps && r.cost == edges_[old].cost) continue;  // unchanged
         const std::uint32_t to = edges_[old].to;
@@ -502,14 +685,19 @@ class Sbmpo {
       if (!r.valid) continue;
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end);
+      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end);
       update_vertex(w);
     }
   }
 
   // --- edge pool ---------------------------------------------------------------
+  /// An edge reaches node n exactly: its state (and, with a timed checker, its time).
+  [[nodiscard]] static bool same_arrival(const Edge& e, const Node& n) {
+    return e.end == n.x && (!timed || e.t_end == n.t);
+  }
+
   void add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
-                const State& end) {
+                const State& end, double t_end) {
     std::uint32_t e;
     if (free_edge_ != npos) {
       e = free_edge_;
@@ -521,7 +709,7 @@ class Sbmpo {
     Edge& ed = edges_[e];
     const Node& target = nodes_[to];
     ed = Edge{from, to, sample, steps, cost, npos, target.first_in, npos, nodes_[from].first_out,
-              !target.expanded || end == target.x, end};
+              !target.expanded || (end == target.x && (!timed || t_end == target.t)), end, t_end};
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
     if (ed.next_out != npos) edges_[ed.next_out].prev_out = e;
@@ -597,6 +785,11 @@ class Sbmpo {
   StateGrid<S> grid_;
   std::vector<std::uint32_t> pending_;
   std::vector<std::uint32_t> path_;  ///< scratch for extract()
+  std::vector<std::uint8_t> mark_;      ///< scratch for reroot()
+  std::vector<std::uint32_t> scratch_;  ///< scratch for reroot()
+  std::vector<std::uint32_t> remap_;    ///< scratch for reroot(): old node id -> new
+  std::vector<Node> spare_nodes_;       ///< reroot() builds the kept graph here, then swaps
+  std::vector<Edge> spare_edges_;
   std::size_t expansions_ = 0;
   Stats stats_{};
 };

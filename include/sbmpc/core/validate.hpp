@@ -144,7 +144,11 @@ void validate_problem(const M& model, const Problem<M>& problem, const Checker& 
   if (distance > goal.radius)
     throw ProblemError("goal.position", "the goal region lies outside the state bounds (" + num(distance) +
                                             " m from their position box, radius " + num(goal.radius) + ")");
-  if (!checker.point_free(model.position(x)))
+  if (!std::isfinite(problem.start_time)) throw ProblemError("start_time", "must be finite, got " + num(problem.start_time));
+  bool start_free = false;
+  if constexpr (TimedCollisionChecker<Checker, P>) start_free = checker.point_free(model.position(x), problem.start_time);
+  else start_free = checker.point_free(model.position(x));
+  if (!start_free)
     throw ProblemError("start.state", "the start position is in collision with an obstacle");
 }
 

@@ -16,7 +16,11 @@
 #include <sbmpc/base/types.hpp>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/validate.hpp>
+#include <sbmpc/models/in_current.hpp>
 #include <sbmpc/models/models.hpp>
+
+#include <cstdint>
+#include <optional>
 
 #include <filesystem>
 #include <memory>
@@ -48,6 +52,42 @@ struct ScenarioInfo {
   std::vector<collision::Obstacle> obstacles;
 };
 
+/// Coefficients of the plant perturbed for a closed-loop run (`plant.perturbation`):
+/// each coefficient c becomes c (1 + scale w), w uniform in [-1, 1] drawn in a
+/// fixed order from a SplitMix64 stream seeded with `seed` (NPS AUV II models:
+/// the decoupled model's 17 coefficients, the full model's inverse mass matrix).
+struct PlantPerturbation {
+  std::uint64_t seed = 0;
+  double scale = 0.0;
+};
+
+/// The project's controller members of `loop` (each optional: unset = the
+/// controller's default, control::ControllerOptions).
+struct LoopTuning {
+  std::optional<double> replan_budget;          ///< loop.replan_budget [s]
+  std::optional<std::size_t> replan_expansions; ///< loop.replan_expansions
+  std::optional<double> replan_period;          ///< loop.replan_period [s]
+  std::optional<double> clearance;              ///< loop.clearance [m]
+  std::optional<bool> estimate_current;         ///< loop.estimate_current
+  std::optional<bool> predict_motion;           ///< loop.predict_motion
+  std::optional<bool> reuse;                    ///< loop.reuse
+  std::optional<double> reroot_tolerance;       ///< loop.reroot_tolerance
+};
+
+/// The closed-loop members of a scenario (docs/scenario-format.md, section 7),
+/// typed for the model's position dimension P. `sbmpc plan` ignores them.
+template <int P>
+struct ClosedLoopSpec {
+  std::optional<Current<P>> current;      ///< `current` (velocity + gradient * p)
+  std::optional<double> sensing_range;    ///< `sensing.range`
+  std::vector<bool> hidden;               ///< `obstacles[i].hidden`, one per obstacle
+  std::vector<Vec<P>> velocity;           ///< `obstacles[i].velocity`, one per obstacle (zero: fixed)
+  std::optional<std::string> plant;       ///< `plant.model`
+  std::optional<PlantPerturbation> perturbation;  ///< `plant.perturbation`
+  std::optional<double> max_time;         ///< `loop.max_time` [s]
+  LoopTuning tuning;                      ///< the project's `loop` members
+};
+
 /// A scenario for model M, every value resolved.
 template <DynamicsModel M>
 struct TypedScenario {
@@ -60,6 +100,8 @@ struct TypedScenario {
   Settings<M::state_dim> settings;
   /// Built once from info.obstacles and info.vehicle_radius (see make_scenario()).
   std::shared_ptr<const collision::World> world;
+  /// The closed-loop members (hidden / velocity sized like info.obstacles).
+  ClosedLoopSpec<M::position_dim> loop;
 };
 
 namespace detail {
@@ -166,6 +208,8 @@ template <DynamicsModel M>
     }
   }
   s.settings = resolve_grid(s.model, s.settings);
+  s.loop.hidden.resize(s.info.obstacles.size(), false);
+  s.loop.velocity.resize(s.info.obstacles.size(), Vec<P>::Zero());
   try {
     validate_problem(s.model, s.problem, *world, s.settings);
   } catch (const ProblemError& e) {

@@ -15,6 +15,8 @@ struct Kinematic2D {
   static constexpr int state_dim = 3;
   static constexpr int input_dim = 2;
   static constexpr int position_dim = 2;
+  /// position(x) is the state slice [position_at, position_at + position_dim).
+  static constexpr int position_at = 0;
   using State = Vec<3>;
   using Input = Vec<2>;
 

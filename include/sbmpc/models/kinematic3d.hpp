@@ -39,6 +39,8 @@ struct Kinematic3D {
   static constexpr int state_dim = 6;
   static constexpr int input_dim = 6;
   static constexpr int position_dim = 3;
+  /// position(x) is the state slice [position_at, position_at + position_dim).
+  static constexpr int position_at = 0;
   using State = Vec<6>;
   using Input = Vec<6>;
 

@@ -137,6 +137,8 @@ class NpsAuv2Full : public NpsAuv2Common {
   static constexpr int state_dim = 12;
   static constexpr int input_dim = 5;
   static constexpr int position_dim = 3;
+  /// position(x) is the state slice [position_at, position_at + position_dim).
+  static constexpr int position_at = 6;
   using State = Vec<12>;
   using Input = Vec<5>;
   using Matrix6 = Eigen::Matrix<double, 6, 6>;

@@ -436,6 +436,93 @@ TEST_CASE("incremental replanning equals a from-scratch search", "[search][incre
   CHECK(incremental_expansions < scratch_expansions);  // the search is reused
 }
 
+TEST_CASE("re-rooted and repaired searches equal a fresh search and Dijkstra (receding horizon)",
+          "[search][reroot]") {
+  const LatticeModel m;
+  std::size_t repaired_expansions = 0, fresh_expansions = 0, steps_checked = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    Circles world = random_circles(rng, 8, 3.0, 27.0, 0.5, 2.0);
+    const auto s = lattice_settings(12, 2);
+    sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
+    pr.start = Vec<2>(5, 0);
+    pr.goal = {Vec<2>(25, 30), 1.0};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
+    auto plan = planner.plan(pr);
+    std::uniform_real_distribution<double> c(3.0, 27.0), r(0.5, 2.0);
+    for (int step = 0; step < 8 && plan.status == sbmpc::PlanStatus::success && plan.controls.size() > 1; ++step) {
+      INFO("step " << step);
+      // Execute the first control exactly, re-root at the node it reaches.
+      const Vec<2> next = plan.node_states[1];
+      REQUIRE(planner.reroot(next, 0.0) >= 1);
+      REQUIRE(planner.check_invariants().empty());
+      pr.start = next;
+      // Sense a new obstacle now and then (near the remaining path, never on the vehicle).
+      if (step % 2 == 1) {
+        Vec<2> centre(c(rng), c(rng));
+        if (plan.trajectory.size() > 6) centre = plan.trajectory[plan.trajectory.size() / 2].state + Vec<2>(0.3, -0.2);
+        const double rad = r(rng);
+        if ((centre - next).norm() > rad + 0.5) {
+          world.balls.push_back({centre, rad});
+          (void)planner.on_obstacles_added({centre.array() - rad, centre.array() + rad});
+        }
+      }
+      plan = planner.replan();
+      REQUIRE(planner.check_invariants().empty());
+      sbmpc::Sbmpo<LatticeModel, Circles> scratch(m, world, s);
+      const auto fresh = scratch.plan(pr);
+      const double oracle = dijkstra(m, world, scratch.samples(), pr.start, pr.goal, 2, pr.state_bounds);
+      REQUIRE(plan.status == fresh.status);
+      if (fresh.status != sbmpc::PlanStatus::success) break;
+      CHECK(plan.cost == Approx(fresh.cost).epsilon(1e-12));
+      CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+      check_plan_executable(m, world, plan, pr, s);
+      repaired_expansions += plan.expansions;
+      fresh_expansions += fresh.expansions;
+      ++steps_checked;
+    }
+  }
+  INFO("expansions: re-rooted " << repaired_expansions << ", fresh " << fresh_expansions);
+  REQUIRE(steps_checked > 60);
+  // The subtree is reused (1823 vs 5799 here; nodes reached through other first moves are re-explored
+  // when their key is below the goal's: the root of a forward search moves).
+  CHECK(2 * repaired_expansions < fresh_expansions);
+}
+
+TEST_CASE("a re-rooted 2-D kinematic search keeps plans bit-exact and its invariants", "[search][reroot]") {
+  const sbmpc::models::Kinematic2D m;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    BruteForceBalls<2> world = random_circles(rng, 20, 2.0, 18.0, 0.5, 1.2);
+    auto s = sbmpc::default_settings(m);
+    s.g_weight = 1.0;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, BruteForceBalls<2>>::Problem pr;
+    pr.start = Vec<3>(0, 0, 0.7);
+    pr.goal = {Vec<2>(19, 19), 0.5};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, BruteForceBalls<2>> planner(m, world, s);
+    auto plan = planner.plan(pr);
+    for (int step = 0; step < 10 && plan.status == sbmpc::PlanStatus::success && plan.controls.size() > 1; ++step) {
+      INFO("step " << step);
+      const Vec<3> next = plan.node_states[1];
+      // A state that is not a node's exact state cannot be re-rooted at.
+      REQUIRE(planner.reroot(next + Vec<3>(1e-12, 0, 0), 0.0) == 0);
+      REQUIRE(planner.reroot(next, 0.0) >= 1);
+      pr.start = next;
+      plan = planner.replan();
+      REQUIRE(planner.check_invariants().empty());
+      if (plan.status != sbmpc::PlanStatus::success) break;
+      REQUIRE(plan.node_states.front() == next);
+      check_plan_executable(m, world, plan, pr, s);  // bit-exact replay from the new root
+    }
+  }
+}
+
 TEST_CASE("incremental replanning keeps 2-D kinematic plans executable", "[search][incremental]") {
   const sbmpc::models::Kinematic2D m;
   int repaired = 0;

@@ -36,6 +36,8 @@ sbmpc_add_test(test_io test_scenario_parse.cpp test_scenario_write.cpp test_resu
 # test_io mutates JSON documents with nlohmann::json directly.
 target_link_libraries(test_io PRIVATE nlohmann_json::nlohmann_json)
 sbmpc_add_test(test_nps_auv2 CORE test_nps_auv2.cpp)
+sbmpc_add_test(test_closed_loop test_closed_loop.cpp)
+target_link_libraries(test_closed_loop PRIVATE nlohmann_json::nlohmann_json)
 
 # ---- Command-line tests (exit codes of `sbmpc`, see tests/cli/*.cmake) ----
 if(TARGET sbmpc_cli)

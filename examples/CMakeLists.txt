@@ -52,3 +52,6 @@ sbmpc_add_example(04_sec_4_4_tuning 04_sec_4_4_tuning.cpp
                   --expect family.samples.20=2,family.samples.30=2,family.grids.0.1=2,family.grids.0.5=1)
 # A user's own model and checker (core only); exits 1 unless the plan succeeds, replays exactly and verifies.
 sbmpc_add_example(08_custom_model 08_custom_model.cpp)
+# Closed loop (issue 10): each prints its figures; the CTests pin the outcomes on a few scenarios.
+sbmpc_add_example(11_loop_current 11_loop_current.cpp TEST_ARGS --count 6 --quick --no-plot
+                  --expect robust.goal_clean=6,robust.collisions=0,openloop.goal_clean=0)

@@ -75,12 +75,21 @@ std::string run_json(const std::string& scenario, std::string_view model, std::s
     e["reused_nodes"] = r.reused_nodes;
     e["rederived_nodes"] = r.rederived_nodes;
     e["over_budget"] = r.over_budget;
+    e["retried"] = r.retried;
     e["bare_radius"] = r.bare_radius;
     e["current_estimate"] = vec(r.current_estimate);
+    if (!r.horizon.empty()) {
+      ojson h = ojson::array();
+      for (const auto& p : r.horizon) h.push_back(vec(p));
+      e["horizon"] = std::move(h);
+    }
     replans.push_back(std::move(e));
   }
   j["replans"] = std::move(replans);
   j["path_length"] = run.path_length;
+  ojson revealed = ojson::array();
+  for (const auto& [i, t] : run.revealed) revealed.push_back(ojson{{"obstacle", i}, {"t", t}});
+  j["revealed"] = std::move(revealed);
   if (std::isfinite(run.min_clearance)) j["min_clearance"] = run.min_clearance;
   return j.dump() + "\n";
 }

@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace sbmpc::control {
@@ -59,8 +60,8 @@ struct Run {
   /// Least distance between the vehicle sphere and any obstacle over the
   /// trajectory's states (negative: penetration), infinity without obstacles.
   double min_clearance = infinity;
-  /// Horizons: the planned positions of every step's plan (for plots), when asked for.
-  std::vector<std::vector<Vec<P>>> horizons;
+  /// Hidden obstacles revealed to the planner: (index in LoopWorld::obstacles, time).
+  std::vector<std::pair<std::size_t, double>> revealed;
 };
 
 /// Distance from point p to obstacle o (0 inside; vertical clearance for a heightmap).
@@ -100,11 +101,6 @@ template <int P>
       o);
 }
 
-/// Options of a simulated run beyond the controller's.
-struct RunOptions {
-  bool record_horizons = false;  ///< keep every step's planned positions (plots)
-};
-
 /// Run the closed loop: `controller` (planning with its own model) against
 /// `plant` (same state and input layout) in `world`, from `start`.
 /// The goal and the bounds are the controller's problem's.
@@ -113,7 +109,7 @@ template <PositionSliceModel PlanM, PositionSliceModel PlantM>
            PlanM::position_dim == PlantM::position_dim)
 [[nodiscard]] Run<PlanM::state_dim, PlanM::input_dim, PlanM::position_dim> run_closed_loop(
     RecedingHorizon<PlanM>& controller, const PlantM& plant, const Problem<PlanM>& problem,
-    const Settings<PlanM::state_dim>& settings, const LoopWorld<PlanM::position_dim>& world, RunOptions opt = {}) {
+    const Settings<PlanM::state_dim>& settings, const LoopWorld<PlanM::position_dim>& world) {
   constexpr int P = PlanM::position_dim;
   using State = Vec<PlanM::state_dim>;
   Run<PlanM::state_dim, PlanM::input_dim, P> run;
@@ -141,6 +137,7 @@ template <PositionSliceModel PlanM, PositionSliceModel PlantM>
       if (sensor_of[i] == static_cast<std::size_t>(-1) || revealed[i]) continue;
       if (!sensors[sensor_of[i]].point_free(p, t)) {
         revealed[i] = true;
+        run.revealed.emplace_back(i, t);
         known.push_back({i, world.obstacles[i].shape, world.obstacles[i].velocity, 0.0});
       }
     }
@@ -170,12 +167,6 @@ template <PositionSliceModel PlanM, PositionSliceModel PlantM>
       }
       auto cmd = controller.step(x, t, known);
       run.replans.push_back(cmd.report);
-      if (opt.record_horizons) {
-        std::vector<Vec<P>> h;
-        if (cmd.report.mode == StepMode::fresh || cmd.report.mode == StepMode::reroot)
-          for (const auto& s : controller.plan().trajectory) h.push_back(truth_plant.position(s.state));
-        run.horizons.push_back(std::move(h));
-      }
       if (cmd.stuck) {
         run.status = RunStatus::stuck;
         break;

@@ -82,10 +82,15 @@ struct ControllerOptions {
   bool estimate_current = true;  ///< estimate a uniform current from the drift and plan with it
   double current_gain = 1.0;     ///< fraction of the measured drift correction applied per step
   double clearance = 0.0;        ///< margin added to the vehicle radius while planning [m]
+  bool bare_radius_fallback = true;  ///< a start inside the margin plans with the bare radius (else: rejected)
   bool predict_motion = true;    ///< false: moving obstacles planned as a snapshot at the step's time
   double replan_period = 0.0;    ///< > 0: apply at most this long before replanning [s]
   double replan_budget = 0.25;   ///< wall-clock limit per planner call [s] (Settings::time_limit); <= 0: none
   std::size_t replan_expansions = 200000;  ///< expansion limit per planner call (deterministic)
+  /// When a fresh search exhausts its graph (no_path), search again with this
+  /// many samples per expansion (0: no retry); the dissertation's remedy for
+  /// Fig. 4.3's failure (a larger B), applied only when needed.
+  int retry_branching = 40;
   bool measure_fresh = false;    ///< on reroot steps, also run a fresh search and report its work
 };
 
@@ -103,8 +108,10 @@ struct StepReport {
   std::size_t known_obstacles = 0;
   bool bare_radius = false;        ///< planned without the clearance (start inside the margin)
   bool over_budget = false;        ///< the planner hit replan_budget / replan_expansions
+  bool retried = false;            ///< the graph ran dry and the step searched again with retry_branching
   Vec<P> current_estimate = Vec<P>::Zero();
   double cost = 0.0;               ///< of the plan used (success only)
+  std::vector<Vec<P>> horizon;     ///< the plan's positions at its control boundaries (success only)
   // measure_fresh: the same step searched from scratch
   std::optional<std::size_t> fresh_expansions;
   std::optional<double> fresh_time_s;
@@ -216,6 +223,18 @@ class RecedingHorizon {
     if (!result) {
       rep.mode = StepMode::fresh;
       result = fresh_plan(x, t, settings, rep);
+      if (result && result->status == PlanStatus::no_path && s.options.retry_branching > settings.branching) {
+        Settings<S> dense = settings;
+        dense.branching = s.options.retry_branching;
+        if (settings.time_limit > 0.0)  // the two searches share the step's budget
+          dense.time_limit = std::max(1e-6, settings.time_limit - std::chrono::duration<double>(
+                                                                     std::chrono::steady_clock::now() - t0).count());
+        const std::size_t first = result->expansions;
+        result = fresh_plan(x, t, dense, rep);
+        if (result) result->expansions += first;
+        rep.retried = true;
+        s.has_graph = false;  // the dense graph is not the one reroot() continues
+      }
     }
     rep.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const std::size_t id : added_) s.any_moving = s.any_moving || s.world.moving(id);
@@ -232,6 +251,8 @@ class RecedingHorizon {
       s.plan = std::move(*result);
       s.plan_start = t;
       rep.cost = s.plan.cost;
+      rep.horizon.reserve(s.plan.node_states.size());
+      for (const State& n : s.plan.node_states) rep.horizon.push_back(s.model.position(n));
       const auto& first = s.plan.controls.front();
       cmd.input = first.input;
       cmd.duration = clip(first.duration);
@@ -259,8 +280,16 @@ class RecedingHorizon {
           planner(model, world, settings),
           bare_planner(model, bare, settings),
           fresh_planner(model, world, settings) {
+      // The fallback's candidates: the search's B Halton inputs, the corners and the centre of the sampled box.
       inputs.resize(static_cast<std::size_t>(settings.branching));
-      HaltonSampler<I>{}.generate(sampling_bounds(model, problem.input_bounds), inputs);
+      const Bounds<I> box = sampling_bounds(model, problem.input_bounds);
+      HaltonSampler<I>{}.generate(box, inputs);
+      for (unsigned corner = 0; corner < (1u << I); ++corner) {
+        Input u;
+        for (int i = 0; i < I; ++i) u[i] = (corner >> i) & 1u ? box.max[i] : box.min[i];
+        inputs.push_back(u);
+      }
+      inputs.push_back(0.5 * (box.min + box.max));
     }
     PlanningModel model;
     Problem<PlanningModel> problem;
@@ -303,7 +332,7 @@ class RecedingHorizon {
     s.problem.start = x;
     s.problem.start_time = t;
     s.has_graph = false;
-    const bool padded = s.options.clearance > 0.0;
+    const bool padded = s.options.clearance > 0.0 && s.options.bare_radius_fallback;
     for (Planner* p : {&s.planner, &s.bare_planner}) {
       if (p == &s.bare_planner && !padded) break;
       try {

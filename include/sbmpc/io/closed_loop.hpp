@@ -54,11 +54,10 @@ template <DynamicsModel M>
 /// Run the closed loop of typed scenario `s` with plant model `plant`.
 template <PositionSliceModel M, PositionSliceModel Plant>
 [[nodiscard]] control::Run<M::state_dim, M::input_dim, M::position_dim> run_typed(
-    const TypedScenario<M>& s, const Plant& plant, const control::ControllerOptions& options,
-    control::RunOptions run_options = {}) {
+    const TypedScenario<M>& s, const Plant& plant, const control::ControllerOptions& options) {
   const auto world = loop_world(s);
   control::RecedingHorizon<M> controller(s.model, s.problem, s.settings, s.info.vehicle_radius, options);
-  return control::run_closed_loop(controller, plant, s.problem, s.settings, world, run_options);
+  return control::run_closed_loop(controller, plant, s.problem, s.settings, world);
 }
 
 /// A finished `sbmpc run`: its status and the `sbmpc-run/1` document.

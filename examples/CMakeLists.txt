@@ -55,3 +55,8 @@ sbmpc_add_example(08_custom_model 08_custom_model.cpp)
 # Closed loop (issue 10): each prints its figures; the CTests pin the outcomes on a few scenarios.
 sbmpc_add_example(11_loop_current 11_loop_current.cpp TEST_ARGS --count 6 --quick --no-plot
                   --expect robust.goal_clean=6,robust.collisions=0,openloop.goal_clean=0)
+sbmpc_add_example(09_loop_unknown_obstacles 09_loop_unknown_obstacles.cpp TEST_ARGS --count 10 --no-plot
+                  --expect loop.goal_clean=10,omniscient.success=10)
+# Seeds 3011-3015 hold a snapshot collision (3011): prediction avoids it.
+sbmpc_add_example(10_loop_moving_obstacle 10_loop_moving_obstacle.cpp TEST_ARGS --count 5 --seed 3011 --no-plot
+                  --expect predicted.goal_clean=5,predicted.collisions=0,snapshot.collisions=1)

@@ -36,10 +36,12 @@ class Rng {
 };
 
 /// What a generated loop-2d-like scenario contains.
-struct LoopFieldOptions {
+struct LoopField {
   int spheres = 30;             ///< the Table 4.3 field: radius 0.5-1.5 m, centres in [1, 19]^2
   double hidden_fraction = 0.5; ///< each static sphere hidden with this probability (sensing 5 m)
-  bool moving = true;           ///< one 1 m sphere crossing the diagonal near (10, 10) at t = 8-12 s
+  bool moving = true;           ///< one 1 m sphere crossing the diagonal near (10, 10)
+  double cross_from = 8.0, cross_to = 12.0;  ///< when it crosses the diagonal [s]
+  double cross_spread = 2.0;    ///< crossing point (10 + d, 10 + d), |d| <= cross_spread
   bool current = true;          ///< a uniform current of 0.1-0.3 m/s in a random direction
 };
 
@@ -47,7 +49,7 @@ struct LoopFieldOptions {
 /// goal (20, 20) radius 0.5, Table 4.2 planner, sensing range 5 m,
 /// loop.max_time 120 s. Different seeds give unseen scenarios.
 [[nodiscard]] inline io::TypedScenario<models::Kinematic2D> loop2d_like(std::uint64_t seed,
-                                                                       const LoopFieldOptions& o = {}) {
+                                                                       const LoopField& o = {}) {
   using models::Kinematic2D;
   Rng rng(seed);
   io::TypedScenario<Kinematic2D> s;
@@ -64,7 +66,8 @@ struct LoopFieldOptions {
     s.loop.velocity.push_back(Vec<2>::Zero());
   }
   if (o.moving) {
-    const double along = rng.uniform(-2, 2), speed = rng.uniform(0.3, 0.6), tc = rng.uniform(8, 12);
+    const double along = rng.uniform(-o.cross_spread, o.cross_spread), speed = rng.uniform(0.3, 0.6),
+                 tc = rng.uniform(o.cross_from, o.cross_to);
     const double side = rng.uniform(0, 1) < 0.5 ? 1.0 : -1.0;
     const Vec<2> q(10 + along, 10 + along), n = side * Vec<2>(1, -1) / std::sqrt(2.0);
     const Vec<2> c0 = q - speed * tc * n;
@@ -78,7 +81,7 @@ struct LoopFieldOptions {
   }
   s.loop.sensing_range = 5.0;
   s.loop.max_time = 120.0;
-  return s;
+  return io::make_scenario(std::move(s)).as<Kinematic2D>();  // the world built, the problem validated
 }
 
 /// Summary of a set of runs of one loop design.

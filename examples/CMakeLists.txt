@@ -60,3 +60,7 @@ sbmpc_add_example(09_loop_unknown_obstacles 09_loop_unknown_obstacles.cpp TEST_A
 # Seeds 3011-3015 hold a snapshot collision (3011): prediction avoids it.
 sbmpc_add_example(10_loop_moving_obstacle 10_loop_moving_obstacle.cpp TEST_ARGS --count 5 --seed 3011 --no-plot
                   --expect predicted.goal_clean=5,predicted.collisions=0,snapshot.collisions=1)
+# Mismatch (decoupled plans, full plant): deterministic (expansion budgets); outcomes of the first two 4.3.1 files.
+sbmpc_add_example(12_loop_nps 12_loop_nps.cpp TEST_ARGS --count 2 --no-plot
+                  --expect same.goal_clean=2,full.goal_clean=1,current.goal_clean=1,perturbed.goal_clean=1
+                  --expect margin.goal_clean=2,hill.stuck=yes)

@@ -422,21 +422,27 @@ class RecedingHorizon {
       }
       break;
     }
-    // Else the sampled input that stays valid for one period and ends nearest the goal.
-    double best = infinity;
-    for (const Input& u : s.inputs) {
-      const auto end = safe_rollout(x, t, u, period);
-      if (!end) continue;
-      const double d = (s.model.position(*end) - s.problem.goal.position).norm();
-      if (d < best) {
-        best = d;
-        cmd.input = u;
+    // Else the candidate input that stays valid for one period (else half, else a quarter of
+    // it) and ends nearest the goal; the shorter the safe horizon, the sooner the next replan.
+    const double dt = s.settings.integration_step;
+    for (const double fraction : {1.0, 0.5, 0.25}) {
+      const double horizon = std::max(1, steps_in(fraction * period, dt)) * dt;
+      double best = infinity;
+      for (const Input& u : s.inputs) {
+        const auto end = safe_rollout(x, t, u, horizon);
+        if (!end) continue;
+        const double d = (s.model.position(*end) - s.problem.goal.position).norm();
+        if (d < best) {
+          best = d;
+          cmd.input = u;
+        }
       }
+      if (!std::isfinite(best)) continue;
+      cmd.duration = clip(horizon);
+      remember(x, t, cmd, nullptr, 0.0);
+      return true;
     }
-    if (!std::isfinite(best)) return false;
-    cmd.duration = clip(period);
-    remember(x, t, cmd, nullptr, 0.0);
-    return true;
+    return false;
   }
 
   std::unique_ptr<Shared> state_;

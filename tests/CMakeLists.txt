@@ -102,6 +102,29 @@ if(TARGET sbmpc_cli)
     message(WARNING "tests/data/malformed has ${n_files} scenarios but ${n_cases} cli:reject-* tests")
   endif()
 
+  # Closed-loop members: rejected by `sbmpc run` (and by every command: the parser checks them) naming the field.
+  set(SBMPC_MALFORMED_LOOP
+      "plant_layout|plant.model: 'nps_auv2_full' does not share the state and input layout"
+      "unknown_plant|plant.model: unknown model 'torpedo'"
+      "velocity_length|obstacles[0].velocity: expected an array of 2 numbers"
+      "sensing_negative|sensing.range: must be >= 0" "perturb_kinematic|plant.perturbation: the plant kinematic2d"
+      "missing_max_time|loop.max_time: required field missing" "clearance_negative|loop.clearance: must be >= 0"
+      "gradient_shape|current.gradient: expected an array of 2 rows" "hidden_not_bool|obstacles[1].hidden: expected true or false")
+  foreach(entry IN LISTS SBMPC_MALFORMED_LOOP)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 case)
+    list(GET parts 1 text)
+    sbmpc_cli_test(reject-loop-${case} EXIT 2 ARGS "run|${SBMPC_CLI_DATA}/malformed/loop/${case}.json" STDERR "${text}")
+  endforeach()
+  # Runs: 0 at the goal, 1 for any other end with the run file still written.
+  sbmpc_cli_test(run-goal EXIT 0
+                 ARGS "run|${SBMPC_CLI_DATA}/scenarios/loop-2d/000.json|-o|${SBMPC_CLI_WORK}/run-goal/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/run-goal/r.json
+                 CHECKS "format=sbmpc-run/1|status=goal_reached|model=kinematic2d|plant=kinematic2d|scenario=loop-2d/000")
+  sbmpc_cli_test(run-timeout EXIT 1 ARGS "run|${SBMPC_CLI_DATA}/cli/loop_timeout.json|-o|${SBMPC_CLI_WORK}/run-timeout/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/run-timeout/r.json CHECKS "format=sbmpc-run/1|status=timeout")
+  sbmpc_cli_test(run-stdout EXIT 0 ARGS "run|${SBMPC_CLI_DATA}/scenarios/loop-2d/001.json" STDERR "goal_reached")
+
   # Bad command lines and missing files: exit 2.
   sbmpc_cli_test(args-none EXIT 2 ARGS "")
   sbmpc_cli_test(args-unknown-subcommand EXIT 2 ARGS "frobnicate")

@@ -9,6 +9,7 @@ sbmpc_add_benchmark(bench_models bench_models.cpp)
 sbmpc_add_benchmark(bench_planner bench_planner.cpp)
 sbmpc_add_benchmark(bench_nps_planning bench_nps_planning.cpp)
 sbmpc_add_benchmark(bench_kinematic3d bench_kinematic3d.cpp)
+sbmpc_add_benchmark(bench_closed_loop bench_closed_loop.cpp)
 
 # Section 4.1 head-to-head (Tables 4.3 / 4.4): SBMPC vs NMPC (SQP, GA) vs OMPL.
 add_subdirectory(baselines)

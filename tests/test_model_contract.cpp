@@ -140,6 +140,7 @@ TEMPLATE_LIST_TEST_CASE("model contract: dimensions and name", "[contract]", Shi
   STATIC_REQUIRE(M::input_dim == D::input_dim);
   STATIC_REQUIRE(M::position_dim == D::position_dim);
   STATIC_REQUIRE(D::position_at >= 0 && D::position_at + D::position_dim <= D::state_dim);
+  STATIC_REQUIRE(M::position_at == D::position_at);  // what InCurrent<M> adds the current to
   STATIC_REQUIRE(sbmpc::GuardedModel<M> == D::guarded);
   STATIC_REQUIRE(sbmpc::TunedModel<M> && sbmpc::GridAwareModel<M>);  // every shipped model carries its tuning
   REQUIRE_FALSE(M::name.empty());

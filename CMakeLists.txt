@@ -6,6 +6,8 @@ option(SBMPC_BUILD_EXAMPLES "Build the dissertation reproductions" ${PROJECT_IS_
 option(SBMPC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPC_BUILD_CLI "Build the sbmpc command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# libFuzzer targets in tests/fuzz (clang only; the corpus replay tests are built in every build).
+option(SBMPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

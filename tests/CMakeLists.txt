@@ -28,6 +28,9 @@ sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_s
 sbmpc_add_test(test_replay_exact CORE test_replay_exact.cpp)
 sbmpc_add_test(test_models CORE test_kinematic2d.cpp)
 sbmpc_add_test(test_collision test_collision.cpp)
+# The world's lazy builds raced by threads, on its own for the tsan preset (label `concurrency`).
+add_test(NAME concurrency:world-queries COMMAND test_collision "world: concurrent queries give the single-threaded answers")
+set_tests_properties(concurrency:world-queries PROPERTIES LABELS concurrency)
 sbmpc_add_test(test_distance CORE test_distance.cpp)
 # The scenario / result I/O, one area per file (shared fixtures in io_test_util.hpp).
 sbmpc_add_test(test_io test_scenario_parse.cpp test_scenario_write.cpp test_result_io.cpp test_run.cpp
@@ -193,6 +196,33 @@ if(TARGET sbmpc_cli)
                  ARGS "batch|${SBMPC_CLI_DATA}/cli/open_water.json|${SBMPC_CLI_DATA}/cli/same-stem/open_water.json|--out|${SBMPC_CLI_WORK}/batch-same-stems"
                  JSON_FILE ${SBMPC_CLI_WORK}/batch-same-stems/same-stem_open_water.json
                  CHECKS "status=success|scenario=cli/same-stem/open-water")
+
+  # Determinism and faults under threads (issue 11). Label `concurrency`: what the tsan
+  # preset builds and runs (with the batch tests above and the concurrent world queries).
+  if(SBMPC_PYTHON3)
+    # plan twice and batch --jobs 1/2/3 give byte-identical results apart from timing fields.
+    set(SBMPC_DETERMINISM_SCENARIOS cli/open_water cli/limit cli/no_path cli/table-4.3-000
+        scenarios/table-4.3/001 scenarios/table-4.3/002 scenarios/table-4.3/003 scenarios/table-4.4/000
+        scenarios/table-4.4/001 scenarios/sec-4.2.4/000 scenarios/sec-4.3.1-decoupled/000
+        scenarios/sec-4.3.1-full/000)
+    list(TRANSFORM SBMPC_DETERMINISM_SCENARIOS PREPEND ${SBMPC_CLI_DATA}/)
+    list(TRANSFORM SBMPC_DETERMINISM_SCENARIOS APPEND .json)
+    add_test(NAME cli:determinism
+             COMMAND ${SBMPC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.py $<TARGET_FILE:sbmpc_cli>
+                     ${SBMPC_CLI_WORK}/determinism ${SBMPC_DETERMINISM_SCENARIOS})
+    # A batch of many files interrupted by SIGINT / SIGTERM: exit 130 / 143, only complete
+    # results, no temp files, the finished files named on stderr, the rejected file counted.
+    foreach(sig SIGINT SIGTERM)
+      add_test(NAME cli:batch-interrupt-${sig}
+               COMMAND ${SBMPC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/batch_interrupt.py $<TARGET_FILE:sbmpc_cli>
+                       ${SBMPC_CLI_DATA}/scenarios/table-4.4/000.json ${SBMPC_CLI_DATA}/malformed/negative_radius.json
+                       ${SBMPC_CLI_WORK}/batch-interrupt-${sig} 200 2 ${sig})
+    endforeach()
+    set_tests_properties(cli:determinism cli:batch-interrupt-SIGINT cli:batch-interrupt-SIGTERM
+                         PROPERTIES LABELS concurrency)
+  endif()
+  set_tests_properties(cli:batch-all-success cli:batch-some-fail cli:batch-rejected cli:batch-same-stems
+                       PROPERTIES LABELS concurrency)
 endif()
 sbmpc_add_test(test_kinematic3d CORE test_kinematic3d.cpp)
 
@@ -216,3 +246,6 @@ sbmpc_add_test(test_nps_planning test_nps_planning.cpp)
 sbmpc_add_test(test_heightmap test_heightmap.cpp alloc_counter.cpp)
 sbmpc_add_test(test_sec_4_2 test_sec_4_2.cpp)
 sbmpc_add_test(test_model_contract CORE test_model_contract.cpp)
+
+# Fuzz entry functions: corpus replay in every build, libFuzzer targets with clang (tests/fuzz).
+add_subdirectory(fuzz)

@@ -8,10 +8,14 @@
 // scenario planned with status success), 1 planned without success (no_path /
 // limit_reached; the result is still written; batch: some scenario did not
 // succeed), 2 bad input (rejected scenario or controls file, missing file,
-// bad command-line arguments, unwritable output; batch: any file rejected).
+// bad command-line arguments, unwritable output; batch: any file rejected),
+// 130 / 143 batch interrupted by SIGINT / SIGTERM (no new file is started,
+// the running ones finish; every result file present is complete).
 // Without -o, plan and simulate print the result JSON on stdout; messages
 // go to stderr. Nothing is allowed to escape main: every error maps to 2.
 #include <unistd.h>
+
+#include <csignal>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -136,6 +140,40 @@ int cmd_simulate(const std::string& scenario_path, const std::string& controls_p
 // ---------------------------------------------------------------------------
 // batch
 // ---------------------------------------------------------------------------
+
+/// The signal (SIGINT / SIGTERM) that interrupted the batch, 0 while none. The
+/// handler only stores it (async-signal-safe: a lock-free atomic); the workers
+/// read it before taking the next file.
+std::atomic<int> batch_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_batch_signal(int sig) { batch_signal.store(sig, std::memory_order_relaxed); }
+
+/// SIGINT and SIGTERM handled by on_batch_signal() while alive, the previous
+/// dispositions restored after. SA_RESETHAND: a second signal has the default
+/// effect (ends the process at once); SA_RESTART: file I/O is not cut short.
+class BatchSignals {
+ public:
+  BatchSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_batch_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~BatchSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  BatchSignals(const BatchSignals&) = delete;
+  BatchSignals& operator=(const BatchSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
 struct Outcome {
   enum class Kind { pending, planned, rejected, failed } kind = Kind::pending;
   io::ResultStatus status = io::ResultStatus::no_path;
@@ -280,13 +318,18 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out_dir,
   Progress progress(files.size(), quiet);
   std::atomic<std::size_t> next{0};
   const unsigned n_threads = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(files.size())));
+  batch_signal.store(0);
+  const BatchSignals signals;
   {
     std::vector<std::jthread> pool;
     pool.reserve(n_threads);
     for (unsigned t = 0; t < n_threads; ++t) {
       pool.emplace_back([&] {
         io::ScenarioPlanner planner;
-        for (std::size_t i = next.fetch_add(1); i < files.size(); i = next.fetch_add(1)) {
+        // After a signal no file is started; the one being planned finishes and is written.
+        while (batch_signal.load(std::memory_order_relaxed) == 0) {
+          const std::size_t i = next.fetch_add(1);
+          if (i >= files.size()) break;
           Outcome o;
           try {
             o = run_one(files[i], outputs[i], progress, planner);
@@ -300,9 +343,10 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out_dir,
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int interrupted_by = batch_signal.load();
 
   // Summary on stdout.
-  std::size_t success = 0, no_path = 0, limit = 0, rejected = 0, failed = 0;
+  std::size_t success = 0, no_path = 0, limit = 0, rejected = 0, failed = 0, not_started = 0;
   std::vector<double> times;
   double length_sum = 0.0;
   for (const Outcome& o : outcomes) {
@@ -322,10 +366,28 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out_dir,
         ++rejected;
         break;
       case Outcome::Kind::failed:
-      case Outcome::Kind::pending:
         ++failed;
         break;
+      case Outcome::Kind::pending:  // only after a signal
+        ++not_started;
+        break;
     }
+  }
+  if (interrupted_by != 0) {
+    // What finished (its result file, if any, is complete: written atomically), on stderr.
+    std::ostringstream m;
+    m << "sbmpc batch: interrupted by " << (interrupted_by == SIGINT ? "SIGINT" : "SIGTERM") << ": "
+      << files.size() - not_started << " of " << files.size() << " files finished, " << not_started
+      << " not started; finished:\n";
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const Outcome& o = outcomes[i];
+      if (o.kind == Outcome::Kind::pending) continue;
+      m << "  " << files[i] << ": ";
+      if (o.kind == Outcome::Kind::planned) m << io::to_string(o.status) << " -> " << outputs[i].string();
+      else m << (o.kind == Outcome::Kind::rejected ? "rejected" : "failed");
+      m << '\n';
+    }
+    progress.message(m.str().substr(0, m.str().size() - 1));
   }
   const std::size_t total = files.size();
   std::ostringstream s;
@@ -338,6 +400,7 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out_dir,
   s << "limit_reached:  " << limit << "\n";
   s << "rejected:       " << rejected << "\n";
   if (failed != 0) s << "failed:         " << failed << " (internal or output errors)\n";
+  if (interrupted_by != 0) s << "not started:    " << not_started << " (interrupted)\n";
   if (times.empty()) {
     s << "planning time:  n/a (nothing planned)\n";
   } else {
@@ -354,6 +417,7 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out_dir,
   }
   std::cout << s.str() << std::flush;
 
+  if (interrupted_by != 0) return 128 + interrupted_by;  // 130 SIGINT, 143 SIGTERM
   if (rejected != 0 || failed != 0) return exit_bad_input;
   return success == total ? exit_success : exit_not_success;
 }
@@ -374,7 +438,9 @@ int run(int argc, char** argv) {
   std::string batch_out;
   unsigned batch_jobs = std::max(1u, std::thread::hardware_concurrency());
   CLI::App* batch = app.add_subcommand(
-      "batch", "Plan many scenarios in parallel, one result file each; exit 0 all success, 1 some not, 2 any rejected");
+      "batch",
+      "Plan many scenarios in parallel, one result file each; exit 0 all success, 1 some not, 2 any rejected, "
+      "130/143 interrupted by SIGINT/SIGTERM (no new file started, running ones finish, no partial files)");
   batch->add_option("files", batch_files, "Scenario files")->required();
   batch->add_option("--out", batch_out, "Directory for the result files (created if missing)")->required();
   batch->add_option("-j,--jobs", batch_jobs, "Worker threads (default: hardware concurrency)")

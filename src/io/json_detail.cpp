@@ -200,7 +200,10 @@ long long get_integer(const json& j, const std::string& path, long long lo, long
     const double d = get_number(j, path);
     if (d != std::floor(d)) fail(path, "expected an integer, got " + num_text(d));
     if (d < static_cast<double>(lo)) fail(path, "must be >= " + std::to_string(lo) + ", got " + num_text(d));
-    if (d > static_cast<double>(hi)) fail(path, "must be <= " + std::to_string(hi));
+    // double(hi) rounds LLONG_MAX up to 2^63, which no long long holds: compare with 2^63 itself
+    // before converting (UBSan in the fuzz targets; tests/data/fuzz/*/*_2pow63.json).
+    constexpr double two_pow_63 = 9223372036854775808.0;
+    if (d > static_cast<double>(hi) || d >= two_pow_63) fail(path, "must be <= " + std::to_string(hi));
     v = static_cast<long long>(d);
   }
   if (v < lo) fail(path, "must be >= " + std::to_string(lo) + ", got " + std::to_string(v));

@@ -22,22 +22,27 @@ void UniformGrid<D>::build(const std::vector<Item>& aabbs) {
   // About a third of the median obstacle size (the best of 0.3 / 0.5 / 0.7 /
   // 1.0 in bench_collision): a cell holds few candidates. Segments up to
   // one cell long (Chebyshev) take the single-list path.
+  // World::add keeps every AABB within +-max_coordinate, so the extent is finite; cell
+  // coordinates are still clamped as doubles before becoming ints (a NaN is otherwise UB).
   double cell = 0.3 * edges[edges.size() / 2];
   cell = std::max(cell, world.sizes().maxCoeff() / (max_cells_per_axis - 1));
   reach = 0.5 * cell;
-  const Vec<D> grown_lo = world.min().array() - reach;
-  const Vec<D> grown_size = world.sizes().array() + 2.0 * reach;
-  lo = grown_lo;
+  lo = world.min().array() - reach;
   inv_cell = 1.0 / cell;
+  auto clamp_cell = [](double f, int n_axis) {
+    if (!(f >= 0.0)) return 0;  // NaN too
+    if (f >= static_cast<double>(n_axis - 1)) return n_axis - 1;
+    return static_cast<int>(f);
+  };
   std::size_t total = 1;
   for (int i = 0; i < D; ++i) {
-    n[i] = std::clamp(static_cast<int>(std::ceil(grown_size[i] * inv_cell)), 1, max_cells_per_axis);
+    n[i] = std::max(1, clamp_cell(std::ceil((world.sizes()[i] + 2.0 * reach) * inv_cell), max_cells_per_axis + 1));
     total *= static_cast<std::size_t>(n[i]);
   }
   auto cell_range = [&](const Vec<D>& bmin, const Vec<D>& bmax, std::array<int, D>& c0, std::array<int, D>& c1) {
     for (int i = 0; i < D; ++i) {
-      c0[i] = std::clamp(static_cast<int>(std::floor(cell_coord(bmin, i))), 0, n[i] - 1);
-      c1[i] = std::clamp(static_cast<int>(std::floor(cell_coord(bmax, i))), 0, n[i] - 1);
+      c0[i] = clamp_cell(std::floor(cell_coord(bmin, i)), n[i]);
+      c1[i] = clamp_cell(std::floor(cell_coord(bmax, i)), n[i]);
     }
   };
   // fn(cell, core) for every cell of the grown range of `box`.

@@ -31,6 +31,9 @@ struct UniformGrid {
   using Item = std::pair<std::uint32_t, Box>;
 
   static constexpr int max_cells_per_axis = D == 2 ? 256 : 64;
+  /// World::add rejects an obstacle whose inflated AABB reaches beyond +-max_coordinate, so
+  /// that sizes, cells and reaches are finite.
+  static constexpr double max_coordinate = 1e300;
 
   bool empty = true;
   Vec<D> lo = Vec<D>::Zero();

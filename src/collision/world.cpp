@@ -339,6 +339,17 @@ World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
+namespace {
+/// The first `dim` coordinates of an obstacle's inflated AABB lie within +-max_coordinate.
+void require_extent(const Eigen::AlignedBox3d& b, int dim, const char* field) {
+  constexpr double limit = detail::UniformGrid<3>::max_coordinate;
+  for (int i = 0; i < dim; ++i)
+    if (!(b.min()[i] >= -limit && b.max()[i] <= limit))
+      detail::fail(field, "the obstacle's extent (with the vehicle radius) reaches beyond +-" +
+                              detail::num_text(limit) + " (coordinates too large)");
+}
+}  // namespace
+
 std::size_t World::add(const Obstacle& obstacle) {
   using detail::fail;
   using detail::num_text;
@@ -390,6 +401,12 @@ std::size_t World::add(const Obstacle& obstacle) {
                  [](const Heightmap&) {},  // forwarded to add(const Heightmap&) above
              },
              obstacle);
+  // Finite numbers whose extent is not, or nearly not (a radius of 1e308 around 1e308): the
+  // broad phase's arithmetic would overflow (UBSan in fuzz_scenario: tests/data/fuzz/scenario/*_extent_*).
+  const char* extent_field = std::holds_alternative<Sphere>(obstacle) ? "radius"
+                             : std::holds_alternative<Box>(obstacle)  ? "size"
+                                                                      : "vertices";
+  require_extent(e.bounds, m.dim, extent_field);
   if (m.dim == 2) {
     e.bounds.min().z() = -inf;
     e.bounds.max().z() = inf;
@@ -410,6 +427,7 @@ std::size_t World::add(const Heightmap& terrain) {
   const V3 hi(terrain.origin.x() + static_cast<double>(g.cols - 1) * terrain.cell + r,
               terrain.origin.y() + static_cast<double>(g.rows - 1) * terrain.cell + r, g.z_max + r);
   e.bounds = Eigen::AlignedBox3d(lo, hi);
+  require_extent(e.bounds, 3, "cell");
   return m.add_entry(std::move(e));
 }
 

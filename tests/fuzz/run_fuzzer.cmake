@@ -10,7 +10,10 @@ foreach(c IN LISTS CORPUS)
     list(APPEND seeds ${c})
   else()
     # libFuzzer takes directories only: single seed files are copied to the scratch corpus.
-    file(COPY ${c} DESTINATION ${WORK_DIR}/corpus)
+    # (under a unique name: several seeds are called 000.json).
+    string(MD5 tag "${c}")
+    get_filename_component(name "${c}" NAME)
+    file(COPY_FILE ${c} ${WORK_DIR}/corpus/${tag}-${name})
   endif()
 endforeach()
 execute_process(

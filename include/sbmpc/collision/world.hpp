@@ -167,7 +167,9 @@ class World {
   ///         size, a non-finite center or yaw, a polygon with < 3 (distinct,
   ///         non-collinear) vertices, a non-finite vertex, zero area or
   ///         self-intersections, (3D world) a non-finite z range or
-  ///         z_min > z_max, or an invalid heightmap (see below). what() is
+  ///         z_min > z_max, an extent (AABB grown by the vehicle radius)
+  ///         reaching beyond +-1e300 ("radius", "size" or "vertices"), or an
+  ///         invalid heightmap (see below). what() is
   ///         "<field>: <reason>", <field> being the obstacle's scenario-file
   ///         key relative to the obstacle ("radius", "center[1]", "size[0]",
   ///         "yaw", "vertices", "vertices[3]", "z_range", "z_range[0]", ...),
@@ -179,7 +181,7 @@ class World {
   /// than max_depths ("depths"), ragged rows ("depths[i]"), non-finite
   /// depths ("depths[i][j]"), a non-finite or non-positive cell ("cell"), a
   /// non-finite origin ("origin[k]"), a non-finite base or one above the
-  /// lowest depth ("base").
+  /// lowest depth ("base"), an extent beyond +-1e300 ("cell").
   std::size_t add(const Heightmap& terrain);
   /// Removes obstacle `id`. \throws std::out_of_range if there is none.
   void remove(std::size_t id);

@@ -173,7 +173,8 @@ if(TARGET sbmpc_cli)
                      -DDATA_DIR=${SBMPC_CLI_DATA} -DWORK_DIR=${SBMPC_CLI_WORK}/same-results
                      -DREFERENCE=${SBMPC_CLI_DATA}/reference/plan_results.json
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_results.cmake)
-    set_tests_properties(cli:same-results PROPERTIES TIMEOUT 1800)
+    # Label `slow`: the asan test preset skips it (CI time; Release and clang run it).
+    set_tests_properties(cli:same-results PROPERTIES TIMEOUT 1800 LABELS slow)
   endif()
   # Simulate exits 0 when it ran, also when the controls break a constraint.
   sbmpc_cli_test(simulate-violation EXIT 0

@@ -88,7 +88,9 @@ if(TARGET sbmpc_cli)
       "zero_grid|planner.grid_resolution: must be > 0"
       "zero_grid_per_coordinate|planner.grid_resolution: no coordinate is gridded"
       "goal_outside_bounds|goal.position: the goal region lies outside the state bounds"
-      "model_parameters_unknown|model_parameters.foo: unknown parameter")
+      "model_parameters_unknown|model_parameters.foo: unknown parameter"
+      "obstacle_extent_overflow|obstacles[0].radius: the obstacle's extent (with the vehicle radius) reaches beyond"
+      "max_expansions_2pow63|planner.max_expansions: must be <= 9223372036854775807")
   foreach(entry IN LISTS SBMPC_MALFORMED)
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 case)

@@ -15,12 +15,11 @@
 // go to stderr. Nothing is allowed to escape main: every error maps to 2.
 #include <unistd.h>
 
-#include <csignal>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>

@@ -607,7 +607,7 @@ TEST_CASE("scenario: degenerate grids and unreachable goals are rejected by path
            "planner.grid_resolution: no coordinate is gridded"},
           {"grid NaN-free but too fine",
            [](json& j) {
-             j["planner"]["grid_resolution"] = {1e-9, 0.1, 0};
+             j["planner"]["grid_resolution"] = {1e-14, 0.1, 0};
            },
            "planner.grid_resolution[0]: too fine for the state bounds"},
           {"goal far outside",

@@ -49,6 +49,29 @@ void print_error(const std::string& where, const std::string& what) {
   std::cerr << "sbmpc: " << where << ": " << what << '\n';
 }
 
+/// `--strict`: unknown fields are errors (exit 2) instead of warnings.
+io::ParseOptions parse_options;
+
+/// "sbmpc: FILE: warning: <field>: unknown field, ignored (...)" for each warning.
+std::string warning_lines(const std::string& file, const std::vector<io::ParseWarning>& warnings) {
+  std::string s;
+  for (const auto& w : warnings) s += "sbmpc: " + file + ": warning: " + w.message + "\n";
+  return s;
+}
+
+/// load_scenario() with --strict, its warnings printed on stderr (also when it throws).
+io::Scenario load_scenario_warn(const std::string& path) {
+  std::vector<io::ParseWarning> warnings;
+  try {
+    io::Scenario s = io::load_scenario(path, parse_options, &warnings);
+    std::cerr << warning_lines(path, warnings);
+    return s;
+  } catch (...) {
+    std::cerr << warning_lines(path, warnings);
+    throw;
+  }
+}
+
 /// Print to stdout (no path or "-") or write atomically to `out`.
 void emit(const io::Result& r, const std::string& out) {
   if (out.empty() || out == "-") {
@@ -81,7 +104,7 @@ std::string describe(const io::Result& r) {
 int cmd_plan(const std::string& scenario_path, const std::string& out, bool quiet) {
   io::Result result;
   try {
-    result = io::plan_scenario(io::load_scenario(scenario_path));
+    result = io::plan_scenario(load_scenario_warn(scenario_path));
   } catch (const io::ScenarioError& e) {
     print_error(scenario_path, e.what());
     return exit_bad_input;
@@ -103,7 +126,7 @@ int cmd_simulate(const std::string& scenario_path, const std::string& controls_p
                  bool quiet) {
   std::optional<io::Scenario> scenario;
   try {
-    scenario.emplace(io::load_scenario(scenario_path));
+    scenario.emplace(load_scenario_warn(scenario_path));
   } catch (const io::ScenarioError& e) {
     print_error(scenario_path, e.what());
     return exit_bad_input;
@@ -111,7 +134,14 @@ int cmd_simulate(const std::string& scenario_path, const std::string& controls_p
   io::ControlSequence controls;
   try {
     const int input_dim = scenario->visit([](const auto& s) { return std::decay_t<decltype(s)>::Model::input_dim; });
-    controls = io::load_controls(controls_path, input_dim);
+    std::vector<io::ParseWarning> warnings;
+    try {
+      controls = io::load_controls(controls_path, input_dim, parse_options, &warnings);
+    } catch (...) {
+      std::cerr << warning_lines(controls_path, warnings);
+      throw;
+    }
+    std::cerr << warning_lines(controls_path, warnings);
   } catch (const io::ScenarioError& e) {
     print_error(controls_path, e.what());
     return exit_bad_input;
@@ -234,9 +264,17 @@ class Progress {
 Outcome run_one(const std::string& file, const fs::path& out, Progress& progress, io::ScenarioPlanner& planner) {
   Outcome o;
   io::Result result;
+  std::vector<io::ParseWarning> warnings;
+  auto warn = [&] {  // one message per warning, above the progress bar
+    for (const auto& w : warnings) progress.message("sbmpc: " + file + ": warning: " + w.message);
+    warnings.clear();
+  };
   try {
-    result = planner.plan(io::load_scenario(file));
+    io::Scenario scenario = io::load_scenario(file, parse_options, &warnings);
+    warn();
+    result = planner.plan(scenario);
   } catch (const io::ScenarioError& e) {
+    warn();
     progress.message("sbmpc: " + file + ": " + e.what());
     o.kind = Outcome::Kind::rejected;
     return o;
@@ -363,7 +401,9 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // -q is accepted after the subcommand too
   bool quiet = false;
-  app.add_flag("-q,--quiet", quiet, "No status lines or progress on stderr (errors are still printed)");
+  app.add_flag("-q,--quiet", quiet, "No status lines or progress on stderr (errors and warnings are still printed)");
+  app.add_flag("--strict", parse_options.strict,
+               "Unknown fields in scenario and controls files are errors (exit 2), not warnings");
 
   std::string plan_scenario_path, plan_out;
   CLI::App* plan = app.add_subcommand("plan", "Plan one scenario; exit 0 success, 1 no_path/limit_reached, 2 rejected");

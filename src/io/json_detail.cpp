@@ -1,6 +1,7 @@
 // Private JSON helpers of json_detail.hpp (shared by scenario.cpp and result.cpp):
 // strict typed access to nlohmann::json values that names the field path, and
 // whole-file reading.
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -249,6 +250,58 @@ Integrator get_integrator(const json& j, const std::string& path) {
   const auto i = parse_integrator(s);
   if (!i) fail(path, "unknown integrator '" + s + "' (expected euler or rk4)");
   return *i;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  // Optimal string alignment over three rows.
+  const std::size_t n = b.size();
+  std::vector<std::size_t> prev2(n + 1), prev(n + 1), cur(n + 1);
+  for (std::size_t j = 0; j <= n; ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= n; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) cur[j] = std::min(cur[j], prev2[j - 2] + 1);
+    }
+    std::swap(prev2, prev);
+    std::swap(prev, cur);
+  }
+  return prev[n];
+}
+
+std::string_view nearest_name(std::string_view name, std::initializer_list<std::string_view> known) {
+  std::string_view best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const std::string_view k : known) {
+    const std::size_t d = edit_distance(name, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  if (best_d <= 2 || best_d * 3 <= name.size()) return best;
+  return {};
+}
+
+void check_known_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> known,
+                      Diagnostics& diag) {
+  if (!obj.is_object()) return;
+  for (const auto& item : obj.items()) {
+    const std::string& key = item.key();
+    if (std::find(known.begin(), known.end(), std::string_view(key)) != known.end()) continue;
+    const std::string field = member_path(path, key);
+    std::string hint;
+    if (const std::string_view near = nearest_name(key, known); !near.empty()) {
+      hint = "did you mean `" + std::string(near) + "`?";
+    } else {
+      hint = "known: ";
+      for (const std::string_view k : known) hint += (k == *known.begin() ? "" : ", ") + std::string(k);
+    }
+    if (diag.strict) fail(field, "unknown field (" + hint + ")");
+    if (diag.warnings != nullptr)
+      diag.warnings->push_back({field, field + ": unknown field, ignored (" + hint + ")"});
+  }
 }
 
 nlohmann::ordered_json to_json_array(const Eigen::VectorXd& v) {

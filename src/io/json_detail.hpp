@@ -4,10 +4,12 @@
 // whole-file reading and atomic writing.
 #include <cstddef>
 #include <filesystem>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace sbmpc::io::detail {
 
@@ -61,6 +63,29 @@ void require_object(const json& j, const std::string& path);
 [[nodiscard]] Eigen::VectorXd get_bound_vector(const json& j, const std::string& path, int n, double null_value);
 /// "euler" or "rk4".
 [[nodiscard]] Integrator get_integrator(const json& j, const std::string& path);
+
+/// Where unknown members found while reading a document go (ParseOptions).
+struct Diagnostics {
+  bool strict = false;                           ///< the first unknown member is an error
+  std::vector<ParseWarning>* warnings = nullptr;  ///< else appended here (dropped when null)
+};
+
+/// Optimal-string-alignment edit distance (insertions, deletions,
+/// substitutions and adjacent transpositions each cost 1).
+[[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
+
+/// The nearest of `known` to `name` when it is close enough to be a likely
+/// misspelling (distance <= 2, or <= a third of the name's length), else "".
+[[nodiscard]] std::string_view nearest_name(std::string_view name, std::initializer_list<std::string_view> known);
+
+/// Check every member of object `obj` (at `path`) against `known`: an unknown
+/// one is a warning "<path.key>: unknown field, ignored (did you mean `x`?)"
+/// (or "(known: a, b, ...)" when none is near), or with diag.strict a
+/// ScenarioError "<path.key>: unknown field (...)". Members' values are not
+/// looked into: call it again for each nested object. A non-object is left
+/// to the caller's type checks.
+void check_known_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> known,
+                      Diagnostics& diag);
 
 /// A vector as a JSON array (infinite entries as null).
 [[nodiscard]] nlohmann::ordered_json to_json_array(const Eigen::VectorXd& v);

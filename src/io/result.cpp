@@ -28,7 +28,8 @@ bool whole_steps(double duration, double dt) {
   return std::abs(ratio - std::round(ratio)) <= 1e-9 * std::max(1.0, ratio);
 }
 
-std::vector<ControlRecord> parse_control_array(const json& doc, int input_dim, double dt) {
+std::vector<ControlRecord> parse_control_array(const json& doc, int input_dim, double dt,
+                                               detail::Diagnostics* diag = nullptr) {
   const json& cs = required(doc, "", "controls");
   if (!cs.is_array()) fail("controls", "expected an array, got " + detail::type_word(cs));
   std::vector<ControlRecord> out;
@@ -38,6 +39,7 @@ std::vector<ControlRecord> parse_control_array(const json& doc, int input_dim, d
     const std::string path = index_path("controls", i);
     const json& c = cs[i];
     detail::require_object(c, path);
+    if (diag != nullptr) detail::check_known_keys(c, path, {"t", "duration", "input"}, *diag);
     ControlRecord r;
     if (const json* t = member(c, "t")) r.t = detail::get_number(*t, member_path(path, "t"));
     const std::string dpath = member_path(path, "duration");
@@ -217,18 +219,27 @@ Result parse_result(std::string_view text) {
 
 Result load_result(const std::filesystem::path& path) { return parse_result(detail::read_text_file(path)); }
 
-ControlSequence parse_controls(std::string_view text, int input_dim) {
+ControlSequence parse_controls(std::string_view text, int input_dim, const ParseOptions& options,
+                               std::vector<ParseWarning>* warnings) {
   const json doc = detail::parse_document(text);
   detail::require_object(doc, "");
+  detail::Diagnostics diag{options.strict, warnings};
+  // A result (sbmpc-result/1) or a run file (sbmpc-run/1) is a controls file as it is.
+  detail::check_known_keys(doc, "",
+                           {"integrator", "integration_step", "controls", "format", "scenario", "model", "status",
+                            "cost", "path_length", "planning_time_s", "expansions", "nodes", "trajectory",
+                            "violation", "goal_reached", "plant", "replans"},
+                           diag);
   ControlSequence cs;
   cs.integrator = detail::get_integrator(required(doc, "", "integrator"), "integrator");
   cs.integration_step = detail::get_positive_number(required(doc, "", "integration_step"), "integration_step");
-  cs.controls = parse_control_array(doc, input_dim, cs.integration_step);
+  cs.controls = parse_control_array(doc, input_dim, cs.integration_step, &diag);
   return cs;
 }
 
-ControlSequence load_controls(const std::filesystem::path& path, int input_dim) {
-  return parse_controls(detail::read_text_file(path), input_dim);
+ControlSequence load_controls(const std::filesystem::path& path, int input_dim, const ParseOptions& options,
+                              std::vector<ParseWarning>* warnings) {
+  return parse_controls(detail::read_text_file(path), input_dim, options, warnings);
 }
 
 }  // namespace sbmpc::io

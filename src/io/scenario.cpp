@@ -72,8 +72,9 @@ Vec<N> get_vec(const json& j, const std::string& path) {
 }
 
 template <int N>
-Bounds<N> parse_bounds(const json& j, const std::string& path) {
+Bounds<N> parse_bounds(const json& j, const std::string& path, detail::Diagnostics& diag) {
   detail::require_object(j, path);
+  detail::check_known_keys(j, path, {"min", "max"}, diag);
   const std::string min_path = member_path(path, "min");
   const std::string max_path = member_path(path, "max");
   Bounds<N> b{Vec<N>(detail::get_bound_vector(required(j, path, "min"), min_path, N, -infinity)),
@@ -113,9 +114,16 @@ collision::Heightmap parse_heightmap(const json& j, const std::string& path) {
   return t;
 }
 
-collision::Obstacle parse_obstacle(const json& j, const std::string& path, int dim) {
+collision::Obstacle parse_obstacle(const json& j, const std::string& path, int dim, detail::Diagnostics& diag) {
   detail::require_object(j, path);
   const std::string type = detail::get_string(required(j, path, "type"), member_path(path, "type"));
+  // `hidden` and `velocity` are the closed-loop members (docs/scenario-format.md section 7).
+  if (type == "sphere") detail::check_known_keys(j, path, {"type", "center", "radius", "hidden", "velocity"}, diag);
+  if (type == "box") detail::check_known_keys(j, path, {"type", "center", "size", "yaw", "hidden", "velocity"}, diag);
+  if (type == "polygon")
+    detail::check_known_keys(j, path, {"type", "vertices", "z_range", "hidden", "velocity"}, diag);
+  if (type == "heightmap")
+    detail::check_known_keys(j, path, {"type", "origin", "cell", "depths", "base", "hidden", "velocity"}, diag);
   auto to3 = [dim](const Eigen::VectorXd& v) {
     return dim == 3 ? Eigen::Vector3d(v[0], v[1], v[2]) : Eigen::Vector3d(v[0], v[1], 0.0);
   };
@@ -169,12 +177,16 @@ collision::Obstacle parse_obstacle(const json& j, const std::string& path, int d
 /// `planner` over the model's defaults (Tables 4.2 / 4.7); values are validated
 /// by sbmpc::validate in make_scenario().
 template <DynamicsModel M>
-Settings<M::state_dim> parse_planner(const json* j, const M& model) {
+Settings<M::state_dim> parse_planner(const json* j, const M& model, detail::Diagnostics& diag) {
   constexpr int S = M::state_dim;
   Settings<S> s = default_settings(model);
   if (j == nullptr) return s;
   const std::string path = "planner";
   detail::require_object(*j, path);
+  detail::check_known_keys(*j, path,
+                           {"branching", "grid_resolution", "integrator", "integration_step", "control_period",
+                            "g_weight", "h_weight", "max_expansions", "time_limit", "max_graph_bytes"},
+                           diag);
   auto field = [&](std::string_view key) -> std::pair<const json*, std::string> {
     return {member(*j, key), member_path(path, key)};
   };
@@ -200,6 +212,8 @@ Settings<M::state_dim> parse_planner(const json* j, const M& model) {
   if (auto [v, p] = field("max_expansions"); v)
     s.max_expansions = static_cast<std::size_t>(detail::get_integer(*v, p, 1, std::numeric_limits<long long>::max()));
   if (auto [v, p] = field("time_limit"); v) s.time_limit = get_number(*v, p);
+  if (auto [v, p] = field("max_graph_bytes"); v)
+    s.max_graph_bytes = static_cast<std::size_t>(detail::get_integer(*v, p, 1, std::numeric_limits<long long>::max()));
   return s;
 }
 
@@ -305,7 +319,7 @@ ojson parameters_json(const models::NpsAuv2Decoupled& model) {
 }
 
 template <DynamicsModel M>
-Scenario parse_typed(const json& doc, std::string name) {
+Scenario parse_typed(const json& doc, std::string name, detail::Diagnostics& diag) {
   constexpr int S = M::state_dim;
   constexpr int P = M::position_dim;
   TypedScenario<M> s;
@@ -316,20 +330,23 @@ Scenario parse_typed(const json& doc, std::string name) {
   }
   const json& start = required(doc, "", "start");
   detail::require_object(start, "start");
+  detail::check_known_keys(start, "start", {"state"}, diag);
   s.problem.start = get_vec<S>(required(start, "start", "state"), "start.state");
 
   const json& goal = required(doc, "", "goal");
   detail::require_object(goal, "goal");
+  detail::check_known_keys(goal, "goal", {"position", "radius"}, diag);
   s.problem.goal.position = get_vec<P>(required(goal, "goal", "position"), "goal.position");
   s.problem.goal.radius = detail::get_number_at_least(required(goal, "goal", "radius"), "goal.radius", 0.0);
 
   const json* sb = member(doc, "state_bounds");
-  s.problem.state_bounds = sb ? parse_bounds<S>(*sb, "state_bounds") : s.model.default_state_bounds();
+  s.problem.state_bounds = sb ? parse_bounds<S>(*sb, "state_bounds", diag) : s.model.default_state_bounds();
   const json* ib = member(doc, "input_bounds");
-  s.problem.input_bounds = ib ? parse_bounds<M::input_dim>(*ib, "input_bounds") : s.model.default_input_bounds();
+  s.problem.input_bounds = ib ? parse_bounds<M::input_dim>(*ib, "input_bounds", diag) : s.model.default_input_bounds();
 
   if (const json* v = member(doc, "vehicle")) {
     detail::require_object(*v, "vehicle");
+    detail::check_known_keys(*v, "vehicle", {"radius"}, diag);
     if (const json* r = member(*v, "radius"))
       s.info.vehicle_radius = detail::get_number_at_least(*r, "vehicle.radius", 0.0);
   }
@@ -337,17 +354,23 @@ Scenario parse_typed(const json& doc, std::string name) {
     if (!obs->is_array()) fail("obstacles", "expected an array, got " + detail::type_word(*obs));
     s.info.obstacles.reserve(obs->size());
     for (std::size_t i = 0; i < obs->size(); ++i)
-      s.info.obstacles.push_back(parse_obstacle((*obs)[i], index_path("obstacles", i), P));
+      s.info.obstacles.push_back(parse_obstacle((*obs)[i], index_path("obstacles", i), P, diag));
   }
-  s.settings = parse_planner(member(doc, "planner"), s.model);
+  s.settings = parse_planner(member(doc, "planner"), s.model, diag);
   return make_scenario(std::move(s));
 }
 
 }  // namespace
 
-Scenario parse_scenario(std::string_view text) {
+Scenario parse_scenario(std::string_view text, const ParseOptions& options, std::vector<ParseWarning>* warnings) {
   const json doc = detail::parse_document(text);
   detail::require_object(doc, "");
+  detail::Diagnostics diag{options.strict, warnings};
+  // `current`, `sensing`, `plant` and `loop` are the closed-loop members (section 7 of the format).
+  detail::check_known_keys(doc, "",
+                           {"format", "name", "model", "start", "goal", "state_bounds", "input_bounds", "vehicle",
+                            "obstacles", "planner", "model_parameters", "current", "sensing", "plant", "loop"},
+                           diag);
   if (const json* f = member(doc, "format")) {
     const std::string format = detail::get_string(*f, "format");
     if (format != scenario_format)
@@ -357,7 +380,7 @@ Scenario parse_scenario(std::string_view text) {
   if (const json* n = member(doc, "name")) name = detail::get_string(*n, "name");
   const std::string model = detail::get_string(required(doc, "", "model"), "model");
   std::optional<Scenario> out;
-  if (!with_model(model, [&](auto m) { out.emplace(parse_typed<typename decltype(m)::type>(doc, std::move(name))); })) {
+  if (!with_model(model, [&](auto m) { out.emplace(parse_typed<typename decltype(m)::type>(doc, std::move(name), diag)); })) {
     std::string known;
     for (const std::string_view m : model_names()) known += (known.empty() ? "" : ", ") + std::string(m);
     fail("model", "unknown model '" + model + "' (expected one of " + known + ")");
@@ -365,8 +388,9 @@ Scenario parse_scenario(std::string_view text) {
   return std::move(*out);
 }
 
-Scenario load_scenario(const std::filesystem::path& path) {
-  Scenario s = parse_scenario(detail::read_text_file(path));
+Scenario load_scenario(const std::filesystem::path& path, const ParseOptions& options,
+                       std::vector<ParseWarning>* warnings) {
+  Scenario s = parse_scenario(detail::read_text_file(path), options, warnings);
   if (s.info().name.empty()) s.info().name = path.stem().string();
   return s;
 }
@@ -448,6 +472,7 @@ ojson planner_json(const M& model, const Settings<M::state_dim>& s) {
   if (s.h_weight != d.h_weight) p["h_weight"] = s.h_weight;
   if (s.max_expansions != d.max_expansions) p["max_expansions"] = s.max_expansions;
   if (s.time_limit != d.time_limit) p["time_limit"] = s.time_limit;
+  if (s.max_graph_bytes != d.max_graph_bytes) p["max_graph_bytes"] = s.max_graph_bytes;
   return p;
 }
 

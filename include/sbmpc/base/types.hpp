@@ -46,7 +46,7 @@ enum class Integrator : std::uint8_t { euler, rk4 };
 enum class PlanStatus : std::uint8_t {
   success,        ///< a path into the goal region was found
   no_path,        ///< the sampled search space was exhausted
-  limit_reached,  ///< max_expansions or time_limit was hit first
+  limit_reached,  ///< max_expansions, time_limit or max_graph_bytes was hit first
 };
 
 [[nodiscard]] constexpr std::string_view to_string(PlanStatus s) {
@@ -75,7 +75,12 @@ struct Settings {
   double g_weight = 0.8;            ///< priority f = g_weight*g + h_weight*h (Table 4.2)
   double h_weight = 1.0;
   std::size_t max_expansions = 200000;
-  double time_limit = 10.0;         ///< wall-clock limit [s]; <= 0 disables it
+  double time_limit = 10.0;         ///< wall-clock limit of the whole plan() call [s]; <= 0 disables it
+  /// Memory budget of the search graph [bytes]: the search stops with
+  /// limit_reached once its node and edge storage (pools, state grid, queue,
+  /// counted by capacity) exceeds it. Checked between expansions, so it can be
+  /// exceeded by one expansion's B nodes and edges (and a pool's growth step).
+  std::size_t max_graph_bytes = std::size_t{4} << 30;
 
   /// Number of integration steps per edge (control_period / integration_step, rounded).
   [[nodiscard]] int steps_per_edge() const {

@@ -36,6 +36,10 @@ class IndexedHeap {
   }
   [[nodiscard]] bool empty() const { return heap_.empty(); }
   [[nodiscard]] std::size_t size() const { return heap_.size(); }
+  /// Bytes held (by capacity).
+  [[nodiscard]] std::size_t memory_bytes() const {
+    return heap_.capacity() * sizeof(Entry) + slot_.capacity() * sizeof(std::uint32_t);
+  }
   [[nodiscard]] bool contains(std::uint32_t item) const { return item < slot_.size() && slot_[item] != npos; }
   [[nodiscard]] Key top_key() const { return heap_.empty() ? Key{} : heap_.front().key; }
   [[nodiscard]] std::uint32_t top() const { return heap_.front().item; }

@@ -110,9 +110,10 @@ class Sbmpo {
   /// Plan from scratch (reusing the workspace's memory).
   /// \throws ProblemError when the problem is invalid (see sbmpc::validate).
   [[nodiscard]] PlanType plan(const Problem& problem) {
+    const auto t0 = std::chrono::steady_clock::now();  // time_limit covers validation and set-up too
     validate(*model_, problem, *checker_, settings_);
     reset(problem);
-    return replan();
+    return replan(t0);
   }
 
   /// Obstacles changed inside `region` (inflated by the vehicle radius): re-derive the
@@ -132,9 +133,10 @@ class Sbmpo {
   }
 
   /// Continue the search on the current graph (after plan() or on_world_changed()).
-  [[nodiscard]] PlanType replan() {
+  [[nodiscard]] PlanType replan() { return replan(std::chrono::steady_clock::now()); }
+  /// The same with time_limit counted from `t0` (plan() passes its own start).
+  [[nodiscard]] PlanType replan(std::chrono::steady_clock::time_point t0) {
     if (nodes_.empty()) throw std::logic_error("Sbmpo::replan: no graph (call plan() first)");
-    const auto t0 = std::chrono::steady_clock::now();
     PlanType out;
     expansions_ = 0;
     stats_ = {};
@@ -144,6 +146,13 @@ class Sbmpo {
     out.nodes = node_count();
     if (out.status == PlanStatus::success) extract(out);
     return out;
+  }
+
+  /// Bytes held by the search graph (node and edge pools, grid, queue; by
+  /// capacity): what Settings::max_graph_bytes bounds.
+  [[nodiscard]] std::size_t graph_bytes() const {
+    return nodes_.capacity() * sizeof(Node) + edges_.capacity() * sizeof(Edge) + grid_.memory_bytes() +
+           heap_.memory_bytes();
   }
 
   /// Work counters of the last plan()/replan() call (for benchmarks and tuning).
@@ -312,9 +321,10 @@ class Sbmpo {
       if (!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) break;
       if (heap_.empty()) break;
       if (expansions_ >= settings_.max_expansions) return PlanStatus::limit_reached;
-      if (timed && (expansions_ & 15u) == 0 &&
+      if (timed &&  // every expansion: one can take long (B x steps per edge up to validate()'s ceiling)
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > settings_.time_limit)
         return PlanStatus::limit_reached;
+      if (graph_bytes() > settings_.max_graph_bytes) return PlanStatus::limit_reached;
       ++expansions_;
       const std::uint32_t v = heap_.top();
       if (!nodes_[v].expanded && v != goal_id) generate_neighbors(v);

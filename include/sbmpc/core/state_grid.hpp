@@ -18,7 +18,7 @@ namespace sbmpc {
 template <int N>
 class StateGrid {
  public:
-  using Cell = std::array<std::int32_t, N>;
+  using Cell = std::array<std::int64_t, N>;  ///< 64-bit: fine grids do not saturate
   static constexpr std::uint32_t npos = std::numeric_limits<std::uint32_t>::max();
 
   /// \param resolution cell size per coordinate; <= 0 or infinite excludes the coordinate.
@@ -35,14 +35,15 @@ class StateGrid {
   /// The cell of a state: floor(x_i * (1 / resolution_i)) with the reciprocal
   /// rounded once (this is the cell's definition: it can differ from
   /// floor(x_i / resolution_i) by one cell within an ulp of a boundary), 0 for
-  /// excluded coordinates. sbmpc::validate keeps indices below 1e9 over the
-  /// state bounds; the clamp only guards unbounded coordinates.
+  /// excluded coordinates. sbmpc::validate keeps indices below 1e15 (exact
+  /// integers in a double) over the state bounds; the clamp only guards
+  /// unbounded coordinates.
   [[nodiscard]] Cell cell_of(const Vec<N>& x) const {
     Cell c{};
-    constexpr double lim = 2.0e9;
+    constexpr double lim = 4.0e18;  // < 2^63
     for (int i = 0; i < N; ++i) {
       const double q = std::floor(x[i] * inv_res_[i]);
-      c[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::clamp(q, -lim, lim));
+      c[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(std::clamp(q, -lim, lim));
     }
     return c;
   }
@@ -74,6 +75,8 @@ class StateGrid {
 
   /// Number of occupied cells.
   [[nodiscard]] std::size_t size() const { return size_; }
+  /// Bytes held by the table (by capacity).
+  [[nodiscard]] std::size_t memory_bytes() const { return slots_.capacity() * sizeof(Slot); }
 
   /// Forget every cell; keeps capacity.
   void clear() {
@@ -102,8 +105,8 @@ class StateGrid {
 
   [[nodiscard]] static std::size_t hash(const Cell& c) {
     std::uint64_t h = 0x9E3779B97F4A7C15ULL;
-    for (const std::int32_t v : c) {
-      h ^= static_cast<std::uint32_t>(v);
+    for (const std::int64_t v : c) {
+      h ^= static_cast<std::uint64_t>(v);
       h *= 0xBF58476D1CE4E5B9ULL;
       h ^= h >> 31;
     }

@@ -34,9 +34,13 @@ class ProblemError : public std::invalid_argument {
 /// Documented ceilings on the counts that scale a search's memory and time.
 inline constexpr int max_branching = 1'000'000;            ///< B (samples per expansion)
 inline constexpr double max_steps_per_edge = 1'000'000.0;  ///< control_period / integration_step
+/// B x steps per edge: integration steps (and segment checks) of one expansion,
+/// which runs between two checks of time_limit.
+inline constexpr double max_steps_per_expansion = 10'000'000.0;
 /// A gridded coordinate's cells must stay within +-max_grid_cells of 0 over the
-/// state bounds (cell indices are 32-bit; finer grids would make cells collide).
-inline constexpr double max_grid_cells = 1.0e9;
+/// state bounds (cell indices are 64-bit and computed in double, exact below
+/// 2^53 ~ 9e15; finer grids would make distinct cells collide).
+inline constexpr double max_grid_cells = 1.0e15;
 
 namespace detail {
 inline std::string num(double v) {
@@ -63,6 +67,10 @@ void validate(const Settings<S>& s) {
   if (ratio > max_steps_per_edge)
     throw ProblemError("control_period", "more than " + num(max_steps_per_edge) +
                                              " integration steps per control period (" + num(ratio) + ")");
+  if (static_cast<double>(s.branching) * std::round(ratio) > max_steps_per_expansion)
+    throw ProblemError("branching", "branching x integration steps per control period must be <= " +
+                                        num(max_steps_per_expansion) + " (the work of one expansion), got " +
+                                        std::to_string(s.branching) + " x " + num(std::round(ratio)));
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
     throw ProblemError("control_period", "must be a whole multiple of integration_step (" + num(s.control_period) +
                                              " / " + num(s.integration_step) + " = " + num(ratio) + ")");

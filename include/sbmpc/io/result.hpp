@@ -124,9 +124,15 @@ struct ControlSequence {
 /// `input_dim` numbers and every duration is a non-negative whole multiple of
 /// integration_step. \throws ScenarioError, e.g. `controls[2].input: expected
 /// an array of 2 numbers, got 3`.
-[[nodiscard]] ControlSequence parse_controls(std::string_view json, int input_dim);
+/// Unknown members (of the document and of each control; every member of a
+/// result or run file is known) are warnings or, with options.strict, errors,
+/// as for parse_scenario().
+[[nodiscard]] ControlSequence parse_controls(std::string_view json, int input_dim, const ParseOptions& options = {},
+                                             std::vector<ParseWarning>* warnings = nullptr);
 /// Read and parse a control sequence file. \throws ScenarioError.
-[[nodiscard]] ControlSequence load_controls(const std::filesystem::path& path, int input_dim);
+[[nodiscard]] ControlSequence load_controls(const std::filesystem::path& path, int input_dim,
+                                            const ParseOptions& options = {},
+                                            std::vector<ParseWarning>* warnings = nullptr);
 
 /// Run-time controls to the core's fixed-size ControlSegment, with t recomputed
 /// as the cumulative duration (the input size must be InputDim).

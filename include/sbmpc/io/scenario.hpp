@@ -38,6 +38,18 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How strictly a document is read (scenario and control files).
+struct ParseOptions {
+  /// Unknown fields are errors (ScenarioError naming the field) instead of warnings.
+  bool strict = false;
+};
+
+/// A finding that does not reject the document: an unknown field, which is ignored.
+struct ParseWarning {
+  std::string field;    ///< its path, e.g. `planner.brancing`
+  std::string message;  ///< e.g. "planner.brancing: unknown field, ignored (did you mean `branching`?)"
+};
+
 /// The model-independent part of a scenario.
 struct ScenarioInfo {
   std::string name;             ///< `name`; load_scenario() defaults it to the file stem
@@ -189,12 +201,18 @@ template <DynamicsModel M>
 }
 
 /// Parse and validate a scenario document. A missing `name` stays empty.
+/// Every object of the format is checked for unknown members: each one is
+/// appended to `*warnings` (when given) with the nearest known name, or with
+/// options.strict is an error. Warnings are appended as they are found, so a
+/// document rejected for another reason still reports those found before.
 /// \throws ScenarioError naming the offending field.
-[[nodiscard]] Scenario parse_scenario(std::string_view json);
+[[nodiscard]] Scenario parse_scenario(std::string_view json, const ParseOptions& options = {},
+                                      std::vector<ParseWarning>* warnings = nullptr);
 
 /// Read and parse a scenario file; a missing `name` becomes the file stem.
 /// \throws ScenarioError (also when the file cannot be read).
-[[nodiscard]] Scenario load_scenario(const std::filesystem::path& path);
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& path, const ParseOptions& options = {},
+                                     std::vector<ParseWarning>* warnings = nullptr);
 
 /// Serialize a scenario from its typed values: the bounds always, `planner`
 /// with the fields that differ from the model's default_settings(), and

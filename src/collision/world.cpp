@@ -74,7 +74,18 @@ struct Entry {
 
   /// The terrain, or nullptr if this entry is another kind of obstacle.
   [[nodiscard]] const Heightmap* terrain() const { return std::get_if<Heightmap>(&shape); }
+
+  // Eigen's fixed-size members do not declare their moves noexcept; they cannot throw.
+  Entry() = default;
+  Entry(const Entry&) = default;
+  Entry& operator=(const Entry&) = default;
+  Entry(Entry&&) noexcept = default;
+  Entry& operator=(Entry&&) noexcept = default;
+  ~Entry() = default;
 };
+// World::add appends to a vector of these: moved, not copied, when it grows
+// (a copy per entry per growth was a tenth of loading 200 000 spheres).
+static_assert(std::is_nothrow_move_constructible_v<Entry>);
 
 constexpr std::uint32_t kind_shift = 30;
 constexpr std::uint32_t index_mask = (1u << kind_shift) - 1u;

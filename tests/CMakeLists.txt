@@ -85,7 +85,10 @@ if(TARGET sbmpc_cli)
       "zero_grid|planner.grid_resolution: must be > 0"
       "zero_grid_per_coordinate|planner.grid_resolution: no coordinate is gridded"
       "goal_outside_bounds|goal.position: the goal region lies outside the state bounds"
-      "model_parameters_unknown|model_parameters.foo: unknown parameter")
+      "model_parameters_unknown|model_parameters.foo: unknown parameter"
+      "branching_huge|planner.branching: must be <= 1000000, got 200000000"
+      "expansion_too_big|planner.branching: branching x integration steps per control period must be <= 10000000"
+      "grid_too_fine|planner.grid_resolution[0]: too fine for the state bounds")
   foreach(entry IN LISTS SBMPC_MALFORMED)
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 case)
@@ -131,6 +134,41 @@ if(TARGET sbmpc_cli)
                    ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${SBMPC_CLI_DATA}/malformed/controls/${case}.json"
                    STDERR "${text_${case}}")
   endforeach()
+
+  # Unknown fields (issue 11): a warning naming the field's path and the nearest known name,
+  # exit status unchanged; --strict (before or after the subcommand) makes it an error, exit 2.
+  # The closed-loop members (current, sensing, plant, loop, obstacles' hidden and velocity) are known.
+  set(H ${SBMPC_CLI_DATA}/cli/hardening)
+  sbmpc_cli_test(warn-misspelt-planner EXIT 0 ARGS "plan|${H}/misspelt.json|-o|${SBMPC_CLI_WORK}/warn-misspelt-planner/r.json"
+                 STDERR "warning: planner.brancing: unknown field, ignored (did you mean `branching`?)")
+  sbmpc_cli_test(warn-misspelt-obstacles EXIT 0 ARGS "plan|${H}/misspelt.json|-o|${SBMPC_CLI_WORK}/warn-misspelt-obstacles/r.json"
+                 STDERR "warning: obstcles: unknown field, ignored (did you mean `obstacles`?)")
+  sbmpc_cli_test(strict-plan EXIT 2 ARGS "--strict|plan|${H}/misspelt.json|-o|${SBMPC_CLI_WORK}/strict-plan/r.json"
+                 STDERR "misspelt.json: obstcles: unknown field (did you mean `obstacles`?)")
+  sbmpc_cli_test(strict-after-subcommand EXIT 2 ARGS "plan|${H}/misspelt.json|--strict"
+                 STDERR "unknown field (did you mean")
+  sbmpc_cli_test(strict-closed-loop-fields-known EXIT 0
+                 ARGS "plan|--strict|${H}/closed_loop_fields.json|-o|${SBMPC_CLI_WORK}/strict-closed-loop-fields-known/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/strict-closed-loop-fields-known/r.json CHECKS "status=success")
+  sbmpc_cli_test(strict-batch EXIT 2
+                 ARGS "batch|--strict|${H}/misspelt.json|${SBMPC_CLI_DATA}/cli/open_water.json|--out|${SBMPC_CLI_WORK}/strict-batch|--jobs|1"
+                 STDERR "misspelt.json: obstcles: unknown field"
+                 JSON_FILE ${SBMPC_CLI_WORK}/strict-batch/open_water.json CHECKS "status=success")
+  sbmpc_cli_test(warn-batch EXIT 0
+                 ARGS "batch|${H}/misspelt.json|--out|${SBMPC_CLI_WORK}/warn-batch"
+                 STDERR "warning: planner.brancing: unknown field, ignored (did you mean `branching`?)")
+  sbmpc_cli_test(warn-simulate-controls EXIT 0
+                 ARGS "simulate|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${H}/controls_misspelt.json|-o|${SBMPC_CLI_WORK}/warn-simulate-controls/s.json"
+                 STDERR "warning: controls[0].inptu: unknown field, ignored (did you mean `input`?)")
+  sbmpc_cli_test(strict-simulate-controls EXIT 2
+                 ARGS "simulate|--strict|${SBMPC_CLI_DATA}/cli/open_water.json|--controls|${H}/controls_misspelt.json"
+                 STDERR "integration_stp: unknown field (did you mean `integration_step`?)")
+  sbmpc_cli_test(strict-simulate-scenario EXIT 2
+                 ARGS "simulate|--strict|${H}/misspelt.json|--controls|${SBMPC_CLI_DATA}/cli/controls_input_violation.json"
+                 STDERR "unknown field (did you mean")
+  # The graph's memory budget (planner.max_graph_bytes) ends a search with limit_reached.
+  sbmpc_cli_test(plan-memory-budget EXIT 1 ARGS "plan|${H}/memory_budget.json|-o|${SBMPC_CLI_WORK}/plan-memory-budget/r.json"
+                 JSON_FILE ${SBMPC_CLI_WORK}/plan-memory-budget/r.json CHECKS "status=limit_reached")
 
   # Planning outcomes: 0 success, 1 no_path / limit_reached with the result still written.
   sbmpc_cli_test(plan-success EXIT 0 ARGS "plan|${SBMPC_CLI_DATA}/cli/open_water.json|-o|${SBMPC_CLI_WORK}/plan-success/r.json"

@@ -86,7 +86,7 @@ if(TARGET sbmpc_cli)
       "zero_grid_per_coordinate|planner.grid_resolution: no coordinate is gridded"
       "goal_outside_bounds|goal.position: the goal region lies outside the state bounds"
       "model_parameters_unknown|model_parameters.foo: unknown parameter"
-      "branching_huge|planner.branching: must be <= 1000000, got 200000000"
+      "branching_huge|planner.branching: must be <= 10000, got 200000000"
       "expansion_too_big|planner.branching: branching x integration steps per control period must be <= 10000000"
       "grid_too_fine|planner.grid_resolution[0]: too fine for the state bounds")
   foreach(entry IN LISTS SBMPC_MALFORMED)
@@ -254,3 +254,6 @@ sbmpc_add_test(test_nps_planning test_nps_planning.cpp)
 sbmpc_add_test(test_heightmap test_heightmap.cpp alloc_counter.cpp)
 sbmpc_add_test(test_sec_4_2 test_sec_4_2.cpp)
 sbmpc_add_test(test_model_contract CORE test_model_contract.cpp)
+# Issue 11 (hardening): one test per row of its table, the limits, unknown-field warnings.
+sbmpc_add_test(test_hardening test_hardening.cpp)
+target_link_libraries(test_hardening PRIVATE nlohmann_json::nlohmann_json)

@@ -32,7 +32,11 @@ class ProblemError : public std::invalid_argument {
 };
 
 /// Documented ceilings on the counts that scale a search's memory and time.
-inline constexpr int max_branching = 1'000'000;            ///< B (samples per expansion)
+/// B (samples per expansion). An expansion updates each of its B targets by
+/// scanning the target's in-edges, so its cost can grow as B^2 / (cells
+/// reached): on the Table 4.3 base B = 1e5 took 19 s for one expansion, past
+/// any time_limit (checked between expansions); B = 1e4 plans in about 1 s.
+inline constexpr int max_branching = 10'000;
 inline constexpr double max_steps_per_edge = 1'000'000.0;  ///< control_period / integration_step
 /// B x steps per edge: integration steps (and segment checks) of one expansion,
 /// which runs between two checks of time_limit.

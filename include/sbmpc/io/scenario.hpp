@@ -183,8 +183,12 @@ template <DynamicsModel M>
   } catch (const ProblemError& e) {
     std::string what = scenario_message(e);
     if (e.field() == "start.state" && !world->point_free(s.model.position(s.problem.start))) {
-      // Name the (first) obstacle that holds the start.
+      // Name the (first) obstacle that holds the start (a world of its own for
+      // those whose bounds hold it: linear in the number of obstacles).
+      const Vec<P> p = s.model.position(s.problem.start);
+      const Eigen::Vector3d q(p[0], p[1], P == 3 ? p[P - 1] : 0.0);
       for (std::size_t i = 0; i < s.info.obstacles.size(); ++i) {
+        if (!world->bounds(i).contains(q)) continue;
         collision::World single(P, s.info.vehicle_radius);
         (void)single.add(s.info.obstacles[i]);
         if (!single.point_free(s.model.position(s.problem.start))) {

@@ -257,3 +257,10 @@ sbmpc_add_test(test_model_contract CORE test_model_contract.cpp)
 # Issue 11 (hardening): one test per row of its table, the limits, unknown-field warnings.
 sbmpc_add_test(test_hardening test_hardening.cpp)
 target_link_libraries(test_hardening PRIVATE nlohmann_json::nlohmann_json)
+# Randomized verification at scale: SBMPC_RANDOM_PROBLEMS=10000 for the long mode.
+sbmpc_add_test(test_random_verify test_random_verify.cpp)
+if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_compile_definitions(test_random_verify PRIVATE SBMPC_RANDOM_DEFAULT_COUNT=60)
+else()
+  target_compile_definitions(test_random_verify PRIVATE SBMPC_RANDOM_DEFAULT_COUNT=400)
+endif()

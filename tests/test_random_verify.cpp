@@ -9,8 +9,8 @@
 // obstacle with exact point distances (so a violation deeper than 5 mm is
 // caught), the last position in the goal. Failures print the seed.
 //
-// Count: SBMPC_RANDOM_PROBLEMS (default SBMPC_RANDOM_DEFAULT_COUNT: 400 problems
-// in an optimized build, 60 under sanitizers; tests/CMakeLists.txt), first seed
+// Count: SBMPC_RANDOM_PROBLEMS (default SBMPC_RANDOM_DEFAULT_COUNT: 1500 problems
+// in an optimized build, 150 under sanitizers; tests/CMakeLists.txt), first seed
 // SBMPC_RANDOM_SEED (default 1). Long mode: SBMPC_RANDOM_PROBLEMS=10000.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>

@@ -37,3 +37,7 @@ if(SBMPC_BUILD_TESTS)
   add_test(NAME compare_sec_4_1:bad_argument COMMAND compare_sec_4_1 --count zero)
   set_tests_properties(compare_sec_4_1:bad_argument PROPERTIES WILL_FAIL ON)
 endif()
+
+# Issue 11: load and plan time and peak memory against obstacle count (200k spheres, 50k-vertex polygon).
+add_executable(scale_report scale_report.cpp)
+target_link_libraries(scale_report PRIVATE sbmpc sbmpc_warnings)

@@ -3,6 +3,7 @@
 // the graph's memory budget, the ceilings on per-expansion work and grid
 // fineness) and unknown-field warnings. Outcomes only: no wall-clock
 // assertion (timings are in benchmarks/scale_report.cpp and the README).
+#include <sbmpc/collision/distance.hpp>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/core/verify.hpp>
@@ -364,4 +365,50 @@ TEST_CASE("hardening: every member of a result or run file is known to the contr
   CHECK(w[1].message == "controls[0].duraton: unknown field, ignored (did you mean `duration`?)");
   CHECK_THROWS_WITH(io::parse_controls(c.dump(), 2, io::ParseOptions{true}),
                     "integrater: unknown field (did you mean `integrator`?)");
+}
+
+// ---- Large polygons: the chunked fast path answers as the exact kernels --------------
+
+TEST_CASE("hardening: a large polygon's chunked queries answer exactly as the distance kernels", "[hardening]") {
+  namespace dist = sbmpc::collision::distance;
+  // A counter-clockwise wavy ring without collinear vertices: the World's cleaned ring is the input.
+  std::vector<Eigen::Vector2d> v;
+  const std::size_t n = 5000;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+    const double r = 3.0 + 0.5 * std::sin(40.0 * t);
+    v.emplace_back(10.0 + r * std::cos(t), 10.0 + r * std::sin(t));
+  }
+  const auto nv = static_cast<std::uint32_t>(n);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> xy(5.5, 14.5), zz(-10.0, -2.0), len(0.0, 0.6), ang(-3.2, 3.2);
+  for (const double radius : {0.0, 0.05, 0.3}) {
+    for (const int dim : {2, 3}) {
+      INFO("dimension " << dim << ", vehicle radius " << radius);
+      col::World w(dim, radius);
+      (void)w.add(col::Polygon{v, -8.0, -4.0});
+      std::size_t hits = 0, frees = 0, mismatches = 0;
+      for (int q = 0; q < 20000; ++q) {
+        const Eigen::Vector3d a(xy(rng), xy(rng), zz(rng));
+        const double l = q % 10 == 0 ? 10.0 * len(rng) : len(rng), h = ang(rng), e = 0.5 * ang(rng);
+        const Eigen::Vector3d b = a + l * Eigen::Vector3d(std::cos(h) * std::cos(e), std::sin(h) * std::cos(e), std::sin(e));
+        bool lib = false, ref = false;
+        if (dim == 2) {
+          lib = w.segment_free(Eigen::Vector2d(a.head<2>()), Eigen::Vector2d(b.head<2>()));
+          ref = !dist::polygon_segment_within(v.data(), nv, a.head<2>(), b.head<2>(), radius * radius);
+          mismatches += w.point_free(Eigen::Vector2d(a.head<2>())) ==
+                        dist::polygon_point_within(v.data(), nv, a.head<2>(), radius * radius);
+        } else {
+          lib = w.segment_free(a, b);
+          ref = !dist::prism_segment_within(v.data(), nv, -8.0, -4.0, a, b, radius, radius * radius);
+          mismatches += w.point_free(a) == dist::prism_point_within(v.data(), nv, -8.0, -4.0, a, radius * radius);
+        }
+        mismatches += lib != ref;
+        (lib ? frees : hits) += 1;
+      }
+      CHECK(mismatches == 0);
+      CHECK(hits > 1000);
+      CHECK(frees > 1000);
+    }
+  }
 }

@@ -9,8 +9,8 @@
 // obstacle with exact point distances (so a violation deeper than 5 mm is
 // caught), the last position in the goal. Failures print the seed.
 //
-// Count: SBMPC_RANDOM_PROBLEMS (default SBMPC_RANDOM_DEFAULT_COUNT: 1500 problems
-// in an optimized build, 150 under sanitizers; tests/CMakeLists.txt), first seed
+// Count: SBMPC_RANDOM_PROBLEMS (default SBMPC_RANDOM_DEFAULT_COUNT: 800 problems
+// in an optimized build, 100 under sanitizers; tests/CMakeLists.txt), first seed
 // SBMPC_RANDOM_SEED (default 1). Long mode: SBMPC_RANDOM_PROBLEMS=10000.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -247,6 +248,7 @@ struct Tally {
   std::size_t failures = 0;
   std::size_t by_kind[4] = {0, 0, 0, 0};  // obstacles of successful plans, per kind
   std::vector<std::string> failed;
+  std::map<std::string, std::size_t> skips;  ///< why the library rejected generated scenarios (digits dropped)
 };
 
 /// Generate problem `seed` for model M, plan it, judge a success. Returns a
@@ -332,9 +334,14 @@ std::string run_one(std::uint64_t seed, Tally& tally) {
         std::vector<double> ang;
         for (int v = 0; v < nv; ++v) ang.push_back(rng.u(0, 2 * pi));
         std::sort(ang.begin(), ang.end());
+        // Star-shaped about c only when every angular gap (the closing one too)
+        // is below pi; a larger gap lets an edge pass behind c and cross others.
         bool ok = true;
-        for (int v = 0; v < nv; ++v) ok = ok && std::fmod(ang[(v + 1) % nv] - ang[v] + 2 * pi, 2 * pi) > 0.05;
-        if (!ok || ang.back() - ang.front() < pi) continue;  // keep the centre inside
+        for (int v = 0; v < nv; ++v) {
+          const double gap = v + 1 < nv ? ang[v + 1] - ang[v] : ang[0] + 2 * pi - ang[v];
+          ok = ok && gap > 0.05 && gap < pi - 0.05;
+        }
+        if (!ok) continue;
         col::Polygon pg;
         o.lo = V3::Constant(1e300);
         o.hi = V3::Constant(-1e300);
@@ -402,7 +409,12 @@ std::string run_one(std::uint64_t seed, Tally& tally) {
   try {
     sc.emplace(sbmpc::io::make_scenario(std::move(ts)));
   } catch (const sbmpc::io::ScenarioError& e) {
-    ++tally.skipped;  // e.g. the start fails the model's guard: a generator choice, not a planner bug
+    // The library's rules are stricter than the generator's own clearance test
+    // (e.g. the start within the vehicle radius of an obstacle's corner).
+    ++tally.skipped;
+    std::string why = e.what();
+    why.erase(std::remove_if(why.begin(), why.end(), [](char ch) { return ch >= '0' && ch <= '9'; }), why.end());
+    ++tally.skips[why];
     return {};
   }
   const auto& t = sc->template as<M>();
@@ -488,6 +500,7 @@ TEST_CASE("random verification: every successful plan of random problems replays
                tally.problems, first, first + count - 1, tally.planned, tally.success, tally.no_path, tally.limit,
                tally.skipped, tally.by_kind[0], tally.by_kind[1], tally.by_kind[2], tally.by_kind[3], tally.failures,
                secs);
+  for (const auto& [why, n] : tally.skips) std::fprintf(stderr, "  skipped %zu: %s\n", n, why.c_str());
   CAPTURE(tally.failed);
   CHECK(tally.failures == 0);
   // The suite has teeth only if it verifies plans of every model and obstacle kind.

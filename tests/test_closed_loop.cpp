@@ -234,3 +234,36 @@ TEST_CASE("moving obstacles are checked at their predicted position over each st
   CHECK(r.min().y() == Approx(4.0));
   CHECK(r.max().y() == Approx(6.0));
 }
+
+TEST_CASE("closed-loop members are checked like every other field", "[loop][parse]") {
+  std::ifstream in(fs::path(SBMPC_DATA_DIR) / "scenarios" / "loop-2d" / "000.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json doc = json::parse(ss.str());
+  doc["loop"]["clearnce"] = 0.1;  // misspelt
+  sbmpc::io::ParseOptions strict;
+  strict.strict = true;
+  try {
+    (void)sbmpc::io::parse_scenario(doc.dump(), strict);
+    FAIL("a misspelt loop member passed --strict");
+  } catch (const sbmpc::io::ScenarioError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("loop.clearnce") && Catch::Contains("clearance"));
+  }
+  std::vector<sbmpc::io::ParseWarning> warnings;
+  sbmpc::io::ParseOptions lenient;
+  lenient.warnings = &warnings;
+  const auto s = sbmpc::io::parse_scenario(doc.dump(), lenient).as<sbmpc::models::Kinematic2D>();
+  REQUIRE(warnings.size() == 1);
+  // The members round-trip through the writer.
+  const auto again = sbmpc::io::parse_scenario(sbmpc::io::scenario_to_json(sbmpc::io::make_scenario(s)))
+                         .as<sbmpc::models::Kinematic2D>();
+  REQUIRE(again.loop.hidden == s.loop.hidden);
+  REQUIRE(again.loop.velocity == s.loop.velocity);
+  REQUIRE(again.loop.current->velocity == s.loop.current->velocity);
+  REQUIRE(again.loop.sensing_range == s.loop.sensing_range);
+  REQUIRE(again.loop.max_time == s.loop.max_time);
+  std::size_t hidden = 0;
+  for (const bool h : s.loop.hidden) hidden += h;
+  CHECK(hidden == 19);  // loop-2d/000: 19 of its 31 obstacles are hidden
+  CHECK(s.loop.velocity.back() == Vec<2>(0.3885, -0.3885));
+}

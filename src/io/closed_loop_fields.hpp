@@ -11,8 +11,9 @@
 namespace sbmpc::io::detail {
 
 template <int P>
-Current<P> parse_current(const json& j) {
+Current<P> parse_current(const json& j, Diagnostics& diag) {
   require_object(j, "current");
+  check_known_keys(j, "current", {"velocity", "gradient"}, diag);
   Current<P> c;
   c.velocity = Vec<P>(get_vector(required(j, "current", "velocity"), "current.velocity", P));
   if (const json* g = member(j, "gradient")) {
@@ -29,13 +30,14 @@ Current<P> parse_current(const json& j) {
 /// The closed-loop members of `doc` for a scenario of model `model` with
 /// `obstacles` obstacles (ShippedModels names the possible plants).
 template <int P, class Model>
-ClosedLoopSpec<P> parse_closed_loop(const json& doc, std::size_t obstacles) {
+ClosedLoopSpec<P> parse_closed_loop(const json& doc, std::size_t obstacles, Diagnostics& diag) {
   ClosedLoopSpec<P> spec;
   spec.hidden.assign(obstacles, false);
   spec.velocity.assign(obstacles, Vec<P>::Zero());
-  if (const json* c = member(doc, "current")) spec.current = parse_current<P>(*c);
+  if (const json* c = member(doc, "current")) spec.current = parse_current<P>(*c, diag);
   if (const json* s = member(doc, "sensing")) {
     require_object(*s, "sensing");
+    check_known_keys(*s, "sensing", {"range"}, diag);
     spec.sensing_range = get_number_at_least(required(*s, "sensing", "range"), "sensing.range", 0.0);
   }
   if (const json* obs = member(doc, "obstacles")) {
@@ -52,6 +54,7 @@ ClosedLoopSpec<P> parse_closed_loop(const json& doc, std::size_t obstacles) {
   }
   if (const json* p = member(doc, "plant")) {
     require_object(*p, "plant");
+    check_known_keys(*p, "plant", {"model", "perturbation"}, diag);
     if (const json* m = member(*p, "model")) {
       const std::string name = get_string(*m, "plant.model");
       bool layout = false;
@@ -67,6 +70,7 @@ ClosedLoopSpec<P> parse_closed_loop(const json& doc, std::size_t obstacles) {
     }
     if (const json* q = member(*p, "perturbation")) {
       require_object(*q, "plant.perturbation");
+      check_known_keys(*q, "plant.perturbation", {"seed", "scale"}, diag);
       PlantPerturbation pp;
       pp.seed = static_cast<std::uint64_t>(
           get_integer(required(*q, "plant.perturbation", "seed"), "plant.perturbation.seed", 0,
@@ -81,6 +85,10 @@ ClosedLoopSpec<P> parse_closed_loop(const json& doc, std::size_t obstacles) {
   }
   if (const json* l = member(doc, "loop")) {
     require_object(*l, "loop");
+    check_known_keys(*l, "loop",
+                     {"max_time", "replan_budget", "replan_expansions", "replan_period", "clearance",
+                      "estimate_current", "predict_motion", "reuse", "reroot_tolerance"},
+                     diag);
     LoopTuning& t = spec.tuning;
     if (const json* v = member(*l, "max_time")) spec.max_time = get_positive_number(*v, "loop.max_time");
     if (const json* v = member(*l, "replan_budget")) t.replan_budget = get_positive_number(*v, "loop.replan_budget");

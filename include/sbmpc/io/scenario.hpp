@@ -42,6 +42,18 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How strictly a document is read (scenario and control files).
+struct ParseOptions {
+  /// Unknown fields are errors (ScenarioError naming the field) instead of warnings.
+  bool strict = false;
+};
+
+/// A finding that does not reject the document: an unknown field, which is ignored.
+struct ParseWarning {
+  std::string field;    ///< its path, e.g. `planner.brancing`
+  std::string message;  ///< e.g. "planner.brancing: unknown field, ignored (did you mean `branching`?)"
+};
+
 /// The model-independent part of a scenario.
 struct ScenarioInfo {
   std::string name;             ///< `name`; load_scenario() defaults it to the file stem
@@ -215,8 +227,12 @@ template <DynamicsModel M>
   } catch (const ProblemError& e) {
     std::string what = scenario_message(e);
     if (e.field() == "start.state" && !world->point_free(s.model.position(s.problem.start))) {
-      // Name the (first) obstacle that holds the start.
+      // Name the (first) obstacle that holds the start (a world of its own for
+      // those whose bounds hold it: linear in the number of obstacles).
+      const Vec<P> p = s.model.position(s.problem.start);
+      const Eigen::Vector3d q(p[0], p[1], P == 3 ? p[P - 1] : 0.0);
       for (std::size_t i = 0; i < s.info.obstacles.size(); ++i) {
+        if (!world->bounds(i).contains(q)) continue;
         collision::World single(P, s.info.vehicle_radius);
         (void)single.add(s.info.obstacles[i]);
         if (!single.point_free(s.model.position(s.problem.start))) {
@@ -233,12 +249,18 @@ template <DynamicsModel M>
 }
 
 /// Parse and validate a scenario document. A missing `name` stays empty.
+/// Every object of the format is checked for unknown members: each one is
+/// appended to `*warnings` (when given) with the nearest known name, or with
+/// options.strict is an error. Warnings are appended as they are found, so a
+/// document rejected for another reason still reports those found before.
 /// \throws ScenarioError naming the offending field.
-[[nodiscard]] Scenario parse_scenario(std::string_view json);
+[[nodiscard]] Scenario parse_scenario(std::string_view json, const ParseOptions& options = {},
+                                      std::vector<ParseWarning>* warnings = nullptr);
 
 /// Read and parse a scenario file; a missing `name` becomes the file stem.
 /// \throws ScenarioError (also when the file cannot be read).
-[[nodiscard]] Scenario load_scenario(const std::filesystem::path& path);
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& path, const ParseOptions& options = {},
+                                     std::vector<ParseWarning>* warnings = nullptr);
 
 /// Serialize a scenario from its typed values: the bounds always, `planner`
 /// with the fields that differ from the model's default_settings(), and

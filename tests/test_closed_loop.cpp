@@ -250,9 +250,7 @@ TEST_CASE("closed-loop members are checked like every other field", "[loop][pars
     CHECK_THAT(e.what(), Catch::Contains("loop.clearnce") && Catch::Contains("clearance"));
   }
   std::vector<sbmpc::io::ParseWarning> warnings;
-  sbmpc::io::ParseOptions lenient;
-  lenient.warnings = &warnings;
-  const auto s = sbmpc::io::parse_scenario(doc.dump(), lenient).as<sbmpc::models::Kinematic2D>();
+  const auto s = sbmpc::io::parse_scenario(doc.dump(), {}, &warnings).as<sbmpc::models::Kinematic2D>();
   REQUIRE(warnings.size() == 1);
   // The members round-trip through the writer.
   const auto again = sbmpc::io::parse_scenario(sbmpc::io::scenario_to_json(sbmpc::io::make_scenario(s)))

@@ -174,7 +174,7 @@ int cmd_simulate(const std::string& scenario_path, const std::string& controls_p
 int cmd_run(const std::string& scenario_path, const std::string& out, bool quiet) {
   io::RunOutcome run;
   try {
-    run = io::run_scenario(io::load_scenario(scenario_path));
+    run = io::run_scenario(load_scenario_warn(scenario_path));
   } catch (const io::ScenarioError& e) {
     print_error(scenario_path, e.what());
     return exit_bad_input;

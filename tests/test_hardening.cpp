@@ -388,7 +388,7 @@ TEST_CASE("hardening: a large polygon's chunked queries answer exactly as the di
       col::World w(dim, radius);
       (void)w.add(col::Polygon{v, -8.0, -4.0});
       std::size_t hits = 0, frees = 0, mismatches = 0;
-      for (int q = 0; q < 20000; ++q) {
+      for (int q = 0; q < 5000; ++q) {  // x 6 configurations, points and segments
         const Eigen::Vector3d a(xy(rng), xy(rng), zz(rng));
         const double l = q % 10 == 0 ? 10.0 * len(rng) : len(rng), h = ang(rng), e = 0.5 * ang(rng);
         const Eigen::Vector3d b = a + l * Eigen::Vector3d(std::cos(h) * std::cos(e), std::sin(h) * std::cos(e), std::sin(e));

@@ -44,6 +44,16 @@
 ///    (its states, edges and costs stay exact, so plans still replay bit for
 ///    bit); nodes only reachable through other branches are dropped, nodes
 ///    that kept-expanded nodes lead to are re-derived from those edges.
+///  - Delta-u sampling (Problem::input_change finite, sec. 5.2 / Fig. 5.3b):
+///    the B samples are input *changes* on those coordinates; every node also holds the input of its best
+///    in-edge (the start: Problem::start_input) and an edge from node v applies
+///    u = clamp(u_v + delta_s, sampling box) for its whole duration. Each edge
+///    stores the input it applied, so out-edges depend on the node's input as
+///    well as its state: an expanded node's usable in-edges must reach its
+///    state *and* arrive with its input (same_arrival), a replacement changes
+///    both, and reroot() keeps them. The grid still keeps one node per state
+///    cell (the input is not gridded). With input_change infinite everywhere
+///    (the default) every edge applies its sample: the plain search, bit for bit.
 /// The workspace (node and edge pools, heap, grid) is owned by the planner
 /// and reused by the next plan(): no allocation per expansion once warm.
 /// One planner per thread; models and checkers may be shared between planners.
@@ -154,12 +164,16 @@ class Sbmpo {
   /// are kept unexpanded and take the best of those edges' states. Call
   /// on_obstacles_added() / on_world_changed() for what was sensed meanwhile, then replan().
   /// \return the number of nodes kept (>= 1), or 0 when no node holds exactly
-  /// `x` at `t` (a disturbed state: plan() afresh from it).
-  [[nodiscard]] std::size_t reroot(const State& x, double t) {
+  /// `x` at `t` (a disturbed state: plan() afresh from it). With delta-u
+  /// sampling the new start's input is the node's (the input of the edge that
+  /// reached it); pass `u`, the input the vehicle applied last, to also require
+  /// that it is exactly the node's on the delta-u coordinates (0 otherwise).
+  [[nodiscard]] std::size_t reroot(const State& x, double t, const std::optional<Input>& u = std::nullopt) {
     if (nodes_.empty()) return 0;
     const std::uint32_t r = grid_.find(grid_.cell_of(x));
     if (r == StateGrid<S>::npos || !(nodes_[r].x == x)) return 0;
     if (timed && nodes_[r].t != t) return 0;
+    if (delta_u_ && u && !same_input(nodes_[r].u, *u)) return 0;
     // Membership: 1 = in r's subtree (its best chain passes r), 2 = not, 3 = target of a kept edge.
     auto& mark = mark_;
     mark.assign(nodes_.size(), 0);
@@ -198,6 +212,7 @@ class Sbmpo {
       n.x = nodes_[v].x;
       n.t = nodes_[v].t;
       n.h = nodes_[v].h;
+      n.u = nodes_[v].u;
       n.reach = nodes_[v].reach;
       n.expanded = mark[v] == 1 && nodes_[v].expanded;
       nodes.push_back(n);
@@ -235,6 +250,7 @@ class Sbmpo {
     free_edge_ = npos;
     problem_.start = x;
     problem_.start_time = t;
+    problem_.start_input = nodes_[start_id].u;  // the input of the control that reached it
     // Path costs from the new root along the kept tree (parents first: follow the chain up).
     Node& root = nodes_[start_id];
     root.rhs = 0.0;
@@ -328,7 +344,10 @@ class Sbmpo {
   }
   /// The exact state held by node `i` (i in [0, node_count())).
   [[nodiscard]] const State& node_state(std::size_t i) const { return nodes_[i + first_real].x; }
-  /// The input samples used at every expansion (first `branching` Halton points).
+  /// The input of node `i`'s best in-edge (the start: start_input); used by delta-u sampling.
+  [[nodiscard]] const Input& node_input(std::size_t i) const { return nodes_[i + first_real].u; }
+  /// The samples used at every expansion (first `branching` Halton points): inputs,
+  /// or with delta-u sampling (Problem::input_change) input changes in [-input_change, input_change].
   [[nodiscard]] const std::vector<Input>& samples() const { return samples_; }
 
   /// Debug check of the graph invariants that make plans executable; returns
@@ -354,6 +373,7 @@ class Sbmpo {
         if (e.to != v) return id + ": best in-edge does not point to it";
         if (!(e.end == n.x)) return id + ": state differs from its best in-edge's end state";
         if (timed && e.t_end != n.t) return id + ": time differs from its best in-edge's arrival time";
+        if (delta_u_ && !same_input(e.u, n.u)) return id + ": input differs from its best in-edge's input";
       }
       std::vector<double> cell(static_cast<std::size_t>(S));
       for (int i = 0; i < S; ++i)
@@ -364,7 +384,9 @@ class Sbmpo {
       for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
         const Edge& ed = edges_[e];
         if (ed.from != v) return id + ": out-edge list holds an edge of another node";
-        const Rollout r = rollout(n.x, n.t, ed.sample);
+        const Input u = edge_input(n, ed.sample);
+        if (!(u == ed.u)) return id + ": out-edge " + std::to_string(e) + " does not apply its sample from the node's input";
+        const Rollout r = rollout(n.x, n.t, u);
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
         if (!(r.end == ed.end) || r.steps != ed.steps || r.cost != ed.cost)
           return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
@@ -401,6 +423,7 @@ class Sbmpo {
     double g = infinity;
     double rhs = infinity;
     double h = 0.0;
+    Input u = Input::Zero();         ///< input of its best in-edge (delta-u sampling; the start: start_input)
     std::uint32_t best_in = npos;    ///< edge defining rhs (eq. 3.6)
     std::uint32_t first_in = npos;   ///< PRED list
     std::uint32_t first_out = npos;  ///< SUCC list
@@ -416,6 +439,7 @@ class Sbmpo {
     bool usable = true;        ///< takes part in rhs: target unexpanded, or end == target state
     State end = State::Zero(); ///< exact state reached
     double t_end = 0.0;        ///< time it is reached (source time + steps * integration_step)
+    Input u = Input::Zero();   ///< input applied for the whole edge
   };
   /// Outcome of integrating one sample from a state (Alg. 3 lines 3-9).
   struct Rollout {
@@ -432,7 +456,19 @@ class Sbmpo {
     problem_ = problem;
     samples_.resize(static_cast<std::size_t>(settings_.branching));
     HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
-    sampler.generate(sampling_bounds(*model_, problem_.input_bounds), samples_);
+    input_box_ = sampling_bounds(*model_, problem_.input_bounds);
+    delta_u_ = problem_.input_change.array().isFinite().any();
+    if (delta_u_) {
+      Bounds<I> box = input_box_;  // delta-u coordinates sample the change
+      for (int i = 0; i < I; ++i)
+        if (std::isfinite(problem_.input_change[i])) {
+          box.min[i] = -problem_.input_change[i];
+          box.max[i] = problem_.input_change[i];
+        }
+      sampler.generate(box, samples_);
+    } else {
+      sampler.generate(input_box_, samples_);
+    }
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
     nodes_.clear();
     edges_.clear();
@@ -449,11 +485,15 @@ class Sbmpo {
     start.t = problem.start_time;
     start.rhs = 0.0;
     start.h = heuristic_.estimate(*model_, start.x, problem_.goal);
+    start.u = problem_.start_input;
+    for (int i = 0; i < I; ++i)
+      if (std::isnan(start.u[i])) start.u[i] = 0.5 * (input_box_.min[i] + input_box_.max[i]);
+    problem_.start_input = start.u;
     nodes_.push_back(start);
     grid_.find_or_insert(grid_.cell_of(start.x), start_id);
     if (problem_.goal.contains(model_->position(start.x))) {
       // Start already in the goal region: the empty plan.
-      add_edge(start_id, goal_id, 0, 0, 0.0, start.x, start.t);
+      add_edge(start_id, goal_id, 0, 0, 0.0, start.x, start.t, start.u);
       update_vertex(goal_id);
     }
     update_vertex(start_id);
@@ -524,7 +564,7 @@ class Sbmpo {
       n.rhs = rhs;
       if (best != n.best_in) {
         n.best_in = best;
-        if (best != npos) set_state(v, edges_[best].end, edges_[best].t_end);
+        if (best != npos) set_state(v, edges_[best].end, edges_[best].t_end, edges_[best].u);
       }
     }
     if (n.g != n.rhs) heap_.push_or_update(v, key(n));
@@ -534,11 +574,13 @@ class Sbmpo {
   /// A node takes the state its best incoming edge reaches (Fig. 3.7 replacement).
   /// Only unexpanded nodes get here with a different state (expanded nodes'
   /// usable in-edges all end at their state), so no out-edge depends on it.
-  void set_state(std::uint32_t v, const State& x, double t) {
+  void set_state(std::uint32_t v, const State& x, double t, const Input& u) {
     Node& n = nodes_[v];
     const bool same_time = !timed || t == n.t;
+    const bool same_u = !delta_u_ || same_input(u, n.u);
     n.t = t;
-    if (x == n.x && same_time) return;
+    n.u = u;
+    if (x == n.x && same_time && same_u) return;
     ++stats_.state_changes;
     n.x = x;
     n.h = v == goal_id ? 0.0 : heuristic_.estimate(*model_, x, problem_.goal);
@@ -586,14 +628,28 @@ class Sbmpo {
   // --- Algorithm 3 -----------------------------------------------------------
   /// Integrate sample `s` from `x` for one control period, checking bounds, the
   /// model guard and the swept segment at every step; stop early in the goal.
-  [[nodiscard]] Rollout rollout(const State& x0, double t0, std::uint32_t s) const {
-    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, t0, s)
-                                                     : rollout<Integrator::rk4>(x0, t0, s);
+  [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
+    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, t0, u)
+                                                     : rollout<Integrator::rk4>(x0, t0, u);
+  }
+  /// The input sample `s` applies from node `n`: the sample itself, or with
+  /// delta-u sampling the node's input plus the sampled change, clamped to the box.
+  [[nodiscard]] Input edge_input(const Node& n, std::uint32_t s) const {
+    if (!delta_u_) return samples_[s];
+    Input u = samples_[s];
+    for (int i = 0; i < I; ++i)
+      if (std::isfinite(problem_.input_change[i])) u[i] = std::clamp(n.u[i] + u[i], input_box_.min[i], input_box_.max[i]);
+    return u;
+  }
+  /// Inputs equal on the delta-u coordinates (those out-edges depend on).
+  [[nodiscard]] bool same_input(const Input& a, const Input& b) const {
+    for (int i = 0; i < I; ++i)
+      if (std::isfinite(problem_.input_change[i]) && a[i] != b[i]) return false;
+    return true;
   }
   template <Integrator Method>
-  [[nodiscard]] Rollout rollout(const State& x0, double t0, std::uint32_t s) const {
+  [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
     Rollout r;
-    const Input& u = samples_[s];
     const double dt = settings_.integration_step;
     State x = x0;
     Position p = model_->position(x);
@@ -654,12 +710,13 @@ class Sbmpo {
     nodes_[v].reach = 0.0;
     const auto own_cell = grid_.cell_of(nodes_[v].x);
     for (std::uint32_t s = 0; s < samples_.size(); ++s) {
-      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, s);
+      const Input u = edge_input(nodes_[v], s);
+      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
       if (!r.valid) continue;
       nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end);
+      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
     }
     ++stats_.generations;
   }
@@ -672,7 +729,8 @@ class Sbmpo {
       std::uint32_t old = npos;
       for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out)
         if (edges_[e].sample == s) old = e;
-      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, s);
+      const Input u = edge_input(nodes_[v], s);
+      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
       if (r.valid) nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       if (old != npos) {
         if (r.valid && r.steps == edges_[old].steps && r.cost == edges_[old].cost) continue;  // unchanged
@@ -685,19 +743,20 @@ class Sbmpo {
       if (!r.valid) continue;
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end);
+      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
       update_vertex(w);
     }
   }
 
   // --- edge pool ---------------------------------------------------------------
-  /// An edge reaches node n exactly: its state (and, with a timed checker, its time).
-  [[nodiscard]] static bool same_arrival(const Edge& e, const Node& n) {
-    return e.end == n.x && (!timed || e.t_end == n.t);
+  /// An edge reaches node n exactly: its state (and, with a timed checker, its
+  /// time; with delta-u sampling, with the node's input, on which its out-edges depend).
+  [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) const {
+    return e.end == n.x && (!timed || e.t_end == n.t) && (!delta_u_ || same_input(e.u, n.u));
   }
 
   void add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
-                const State& end, double t_end) {
+                const State& end, double t_end, const Input& u) {
     std::uint32_t e;
     if (free_edge_ != npos) {
       e = free_edge_;
@@ -709,7 +768,8 @@ class Sbmpo {
     Edge& ed = edges_[e];
     const Node& target = nodes_[to];
     ed = Edge{from, to, sample, steps, cost, npos, target.first_in, npos, nodes_[from].first_out,
-              !target.expanded || (end == target.x && (!timed || t_end == target.t)), end, t_end};
+              true, end, t_end, u};
+    ed.usable = !target.expanded || same_arrival(ed, target);
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
     if (ed.next_out != npos) edges_[ed.next_out].prev_out = e;
@@ -759,7 +819,7 @@ class Sbmpo {
       const Edge& ed = edges_[*it];
       if (ed.steps == 0) continue;  // start inside the goal region
       const double duration = ed.steps * settings_.integration_step;
-      out.controls.push_back({t, duration, samples_[ed.sample]});
+      out.controls.push_back({t, duration, ed.u});
       out.node_states.push_back(ed.to == goal_id ? ed.end : nodes_[ed.to].x);  // the goal: its entry state
       t += duration;
     }
@@ -777,6 +837,8 @@ class Sbmpo {
   H heuristic_;
   Problem problem_{};
   std::vector<Input> samples_;
+  bool delta_u_ = false;   ///< delta-u sampling (some problem_.input_change finite)
+  Bounds<I> input_box_{};  ///< sampled input box: delta-u clamps to it
   std::uint32_t steps_per_edge_ = 0;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;

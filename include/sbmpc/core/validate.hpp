@@ -170,6 +170,29 @@ void validate_sampling(const M& model, const Problem<M>& problem, const Settings
       throw ProblemError(at("input_bounds.min", i), "greater than input_bounds.max[" + std::to_string(i) + "] (" +
                                                         num(ib.min[i]) + " > " + num(ib.max[i]) + ")");
   }
+  const auto& d = problem.input_change;
+  bool delta_u = false;
+  for (int i = 0; i < I; ++i) {
+    if (!(d[i] >= 0.0))
+      throw ProblemError(at("input_change", i), "must be >= 0 (+inf: sample the input itself), got " + num(d[i]));
+    delta_u = delta_u || std::isfinite(d[i]);
+  }
+  const auto& u0 = problem.start_input;
+  for (int i = 0; i < I; ++i) {
+    if (std::isnan(u0[i])) continue;  // the centre of the sampled range
+    if (!std::isfinite(u0[i])) throw ProblemError(at("start_input", i), "must be finite or NaN, got " + num(u0[i]));
+    if (u0[i] < ib.min[i] || u0[i] > ib.max[i])
+      throw ProblemError(at("start_input", i), num(u0[i]) + " is outside input_bounds [" + num(ib.min[i]) + ", " +
+                                                   num(ib.max[i]) + "]");
+  }
+  if (settings.branching > 1 && delta_u) {
+    const Bounds<I> sampled = sampling_bounds(model, ib);
+    bool spread = false;
+    for (int i = 0; i < I; ++i) spread = spread || (sampled.max[i] > sampled.min[i] && d[i] > 0.0);
+    if (!spread)
+      throw ProblemError("input_change", "zero for every sampled input, so the " + std::to_string(settings.branching) +
+                                             " samples would all be equal (give some input_change > 0, or B = 1)");
+  }
   if (settings.branching > 1) {
     const Bounds<I> sampled = sampling_bounds(model, ib);
     bool spread = false;

@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace sbmpc_test {
@@ -940,4 +941,259 @@ TEST_CASE("collision rule: a step grazing a yawed box corner is blocked (exact g
   REQUIRE(hit.front() == i);  // only that step, and only through its interior
   for (const auto& pt : straight.trajectory) REQUIRE(world.point_free(Vec<2>(pt.state.head<2>())));
   plan_and_verify(world, pr, s);
+}
+
+// --- delta-u sampling (sec. 5.2, Fig. 5.3b) --------------------------------------
+
+namespace {
+
+/// A lattice model whose state carries the input in force: (x, y, u). Each step
+/// moves up one row and round(2 u dt) columns and records u, so grid cells of
+/// (1, 1, 1/8) are exactly the pairs (lattice point, input) when the inputs are
+/// multiples of 1/8 (the B = 7 base-2 Halton changes of +-0.5 are).
+struct LatticeInputModel {
+  static constexpr int state_dim = 3;
+  static constexpr int input_dim = 1;
+  static constexpr int position_dim = 2;
+  [[nodiscard]] Vec<3> derivative(const Vec<3>& /*x*/, const Vec<1>& u) const { return Vec<3>(2.0 * u[0], 1.0, 0.0); }
+  [[nodiscard]] Vec<3> step(const Vec<3>& x, const Vec<1>& u, double dt) const {
+    return Vec<3>(x[0] + std::round(2.0 * u[0] * dt), x[1] + dt, u[0]);
+  }
+  [[nodiscard]] Vec<2> position(const Vec<3>& x) const { return x.head<2>(); }
+  [[nodiscard]] sbmpc::Bounds<3> default_state_bounds() const { return {Vec<3>(0, 0, -1), Vec<3>(30, 30, 1)}; }
+  [[nodiscard]] sbmpc::Bounds<1> default_input_bounds() const { return {Vec<1>(-1.0), Vec<1>(1.0)}; }
+};
+static_assert(sbmpc::DiscreteStepModel<LatticeInputModel>);
+
+/// Dijkstra over the explicit graph whose nodes are (lattice point, input in
+/// force): from (p, u) the change delta_s leads with u' = clamp(u + delta_s) to
+/// (p after `steps` steps of u', u'), with Algorithm 3's checks and goal stop.
+double dijkstra_delta_u(const LatticeInputModel& m, const Circles& world, const std::vector<Vec<1>>& deltas,
+                        const Vec<3>& start, const sbmpc::Goal<2>& goal, int steps, const sbmpc::Bounds<3>& bounds,
+                        const sbmpc::Bounds<1>& ib) {
+  using K = std::tuple<double, double, double>;  // exact (x, y, u)
+  std::map<K, double> dist;
+  using Q = std::pair<double, K>;
+  std::priority_queue<Q, std::vector<Q>, std::greater<>> q;
+  if (goal.contains(start.head<2>())) return 0.0;
+  const K s0{start[0], start[1], start[2]};
+  dist[s0] = 0.0;
+  q.push({0.0, s0});
+  double best_goal = sbmpc::infinity;
+  while (!q.empty()) {
+    const auto [d, k] = q.top();
+    q.pop();
+    if (d >= best_goal) break;
+    if (d > dist[k]) continue;
+    for (const auto& delta : deltas) {
+      const double u = std::clamp(std::get<2>(k) + delta[0], ib.min[0], ib.max[0]);
+      Vec<3> x(std::get<0>(k), std::get<1>(k), std::get<2>(k));
+      double c = 0.0;
+      bool ok = true, in_goal = false;
+      for (int s = 0; s < steps; ++s) {
+        const Vec<3> xn = m.step(x, Vec<1>(u), 1.0);
+        if (!bounds.contains(xn) || !world.segment_free(x.head<2>(), xn.head<2>())) {
+          ok = false;
+          break;
+        }
+        c += (xn.head<2>() - x.head<2>()).norm();
+        x = xn;
+        if (goal.contains(xn.head<2>())) {
+          in_goal = true;
+          break;
+        }
+      }
+      if (!ok) continue;
+      if (in_goal) {
+        best_goal = std::min(best_goal, d + c);
+        continue;
+      }
+      const K nk{x[0], x[1], x[2]};
+      if (!dist.count(nk) || d + c < dist[nk]) {
+        dist[nk] = d + c;
+        q.push({d + c, nk});
+      }
+    }
+  }
+  return best_goal;
+}
+
+/// Consecutive controls (the first against start_input) differ by at most the bound.
+template <int I>
+void check_smooth(const std::vector<sbmpc::ControlSegment<I>>& controls, const Vec<I>& start_input, const Vec<I>& bound) {
+  Vec<I> prev = start_input;
+  for (const auto& c : controls) {
+    for (int i = 0; i < I; ++i) REQUIRE(std::abs(c.input[i] - prev[i]) <= bound[i] * (1 + 1e-12) + 1e-15);
+    prev = c.input;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("delta-u search equals Dijkstra over (lattice point, input)", "[search][oracle][delta-u]") {
+  const LatticeInputModel m;
+  const int steps = GENERATE(1, 2);
+  const double h_weight = GENERATE(0.0, 1.0);
+  int solved = 0;
+  for (unsigned seed = 1; seed <= 25; ++seed) {
+    INFO("seed " << seed << " steps " << steps << " h_weight " << h_weight);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 14, 3.0, 27.0, 0.5, 2.5);
+    sbmpc::Settings<3> s;
+    s.branching = 7;
+    s.grid_resolution = Vec<3>(1.0, 1.0, 0.125);
+    s.integration_step = 1.0;
+    s.control_period = steps;
+    s.g_weight = 1.0;
+    s.h_weight = h_weight;
+    std::uniform_int_distribution<int> c(0, 30);
+    sbmpc::Problem<LatticeInputModel> pr;
+    pr.start = Vec<3>(c(rng), 0, 0);
+    pr.goal = {Vec<2>(c(rng), 30), 1.0};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    pr.input_change = Vec<1>(0.5);
+    if (seed % 3 == 0) pr.start_input = Vec<1>(0.25), pr.start[2] = 0.25;
+    if (!world.point_free(pr.start.head<2>())) continue;
+    sbmpc::Sbmpo<LatticeInputModel, Circles> planner(m, world, s);
+    const auto plan = planner.plan(pr);
+    for (const auto& d : planner.samples()) REQUIRE(d[0] * 8 == std::round(d[0] * 8));  // exact eighths
+    REQUIRE(planner.check_invariants().empty());
+    const double oracle = dijkstra_delta_u(m, world, planner.samples(), pr.start, pr.goal, steps, pr.state_bounds,
+                                           pr.input_bounds);
+    if (std::isinf(oracle)) {
+      CHECK(plan.status == sbmpc::PlanStatus::no_path);
+      continue;
+    }
+    REQUIRE(plan.status == sbmpc::PlanStatus::success);
+    ++solved;
+    CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+    check_plan_executable(m, world, plan, pr, s);
+    check_smooth(plan.controls, Vec<1>(pr.start[2]), pr.input_change);
+    for (std::size_t k = 1; k < plan.node_states.size(); ++k)  // the state records the control that reached it
+      REQUIRE(plan.node_states[k][2] == plan.controls[k - 1].input[0]);
+  }
+  CHECK(solved >= 10);
+}
+
+TEST_CASE("delta-u 2-D kinematic plans replay exactly and change the input by at most the bound",
+          "[search][replay][delta-u]") {
+  const sbmpc::models::Kinematic2D m;
+  const auto integrator = GENERATE(sbmpc::Integrator::euler, sbmpc::Integrator::rk4);
+  int solved = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 30, 1.0, 19.0, 0.5, 1.5);
+    sbmpc::Settings<3> s;  // Table 4.2
+    s.integrator = integrator;
+    s.max_expansions = 20000;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> planner(m, world, s);
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem pr;
+    pr.start = Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng));
+    pr.goal = {Vec<2>(20, 20), 0.5};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    pr.input_change = Vec<2>(0.5, 0.1);
+    if (seed % 2 == 0) pr.start_input = pr.input_bounds.min;  // starting at rest, turning right hard
+    const auto plan = planner.plan(pr);
+    REQUIRE(planner.check_invariants().empty());
+    if (plan.status != sbmpc::PlanStatus::success) continue;
+    ++solved;
+    check_plan_executable(m, world, plan, pr, s);
+    check_one_node_per_cell(planner, m);
+    const Vec<2> u0 = seed % 2 == 0 ? pr.input_bounds.min : Vec<2>(0.5 * (pr.input_bounds.min + pr.input_bounds.max));
+    check_smooth(plan.controls, u0, pr.input_change);
+    REQUIRE(planner.node_input(0) == u0);
+  }
+  CHECK(solved >= 15);
+}
+
+TEST_CASE("a re-rooted delta-u search keeps plans bit-exact, smooth and its invariants", "[search][reroot][delta-u]") {
+  const sbmpc::models::Kinematic2D m;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    BruteForceBalls<2> world = random_circles(rng, 20, 2.0, 18.0, 0.5, 1.2);
+    auto s = sbmpc::default_settings(m);
+    s.g_weight = 1.0;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, BruteForceBalls<2>>::Problem pr;
+    pr.start = Vec<3>(0, 0, 0.7);
+    pr.goal = {Vec<2>(19, 19), 0.5};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    pr.input_change = Vec<2>(0.5, 0.1);
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, BruteForceBalls<2>> planner(m, world, s);
+    auto plan = planner.plan(pr);
+    for (int step = 0; step < 8 && plan.status == sbmpc::PlanStatus::success && plan.controls.size() > 1; ++step) {
+      INFO("step " << step);
+      const Vec<3> next = plan.node_states[1];
+      const Vec<2> applied = plan.controls[0].input;
+      REQUIRE(planner.reroot(next, 0.0, Vec<2>(applied + Vec<2>(1e-9, 0))) == 0);  // another input in force
+      REQUIRE(planner.reroot(next, 0.0, applied) >= 1);
+      pr.start = next;
+      pr.start_input = applied;
+      plan = planner.replan();
+      REQUIRE(planner.check_invariants().empty());
+      if (plan.status != sbmpc::PlanStatus::success) break;
+      REQUIRE(plan.node_states.front() == next);
+      check_plan_executable(m, world, plan, pr, s);
+      check_smooth(plan.controls, applied, pr.input_change);
+    }
+  }
+}
+
+TEST_CASE("delta-u options are validated naming the field", "[search][settings][delta-u]") {
+  const sbmpc::models::Kinematic2D m;
+  const Circles world;
+  sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> planner(m, world, sbmpc::Settings<3>{});
+  auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0), {Vec<2>(5, 5), 0.5});
+  auto field = [&](const sbmpc::Problem<sbmpc::models::Kinematic2D>& p) -> std::string {
+    try {
+      (void)planner.plan(p);
+    } catch (const sbmpc::ProblemError& e) {
+      return e.field();
+    }
+    return "";
+  };
+  auto p = pr;
+  p.input_change = Vec<2>(0.5, -0.1);
+  CHECK(field(p) == "input_change[1]");
+  p.input_change = Vec<2>(std::nan(""), 0.1);
+  CHECK(field(p) == "input_change[0]");
+  p.input_change = Vec<2>(0.0, 0.0);
+  CHECK(field(p) == "input_change");
+  p.input_change = Vec<2>(0.5, 0.1);
+  p.start_input = Vec<2>(0.5, 9.0);
+  CHECK(field(p) == "start_input[1]");
+  p.start_input = Vec<2>(sbmpc::infinity, 0.0);
+  CHECK(field(p) == "start_input[0]");
+  p.start_input = Vec<2>(std::nan(""), 0.0);
+  CHECK(field(p).empty());
+  CHECK(field(pr).empty());
+}
+
+TEST_CASE("delta-u on the position lattice: edges meet at exact states with other inputs", "[search][delta-u]") {
+  // Here the state does not record the input, so in-edges reaching a node's exact
+  // state with another input must stay dormant once it is expanded (same_arrival).
+  const LatticeModel m;
+  const int steps = GENERATE(1, 3);
+  int solved = 0;
+  for (unsigned seed = 1; seed <= 25; ++seed) {
+    INFO("seed " << seed << " steps " << steps);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+    const auto s = lattice_settings(12, steps);
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
+    auto pr = random_lattice_problem(rng, m);
+    pr.input_change = Vec<2>(0.4, 0.4);
+    if (!world.point_free(pr.start)) continue;
+    const auto plan = planner.plan(pr);
+    REQUIRE(planner.check_invariants().empty());
+    if (plan.status != sbmpc::PlanStatus::success) continue;
+    ++solved;
+    check_plan_executable(m, world, plan, pr, s);
+    check_smooth(plan.controls, Vec<2>(0, 0), pr.input_change);
+  }
+  CHECK(solved >= 10);
 }

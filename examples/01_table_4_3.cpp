@@ -3,12 +3,16 @@
 // obstacles, Table 4.2 parameters (step 0.1 s, control update 1 s, B = 10,
 // grid 0.1 m, f = 0.8 g + h), 100 scenarios, and a Fig. 4.2-like plot.
 //
-// Usage: 01_table_4_3 [--count N] [--seed S] [--out DIR] [--no-plot] [--expect successes=N]
+// Usage: 01_table_4_3 [--count N] [--seed S] [--out DIR] [--no-plot] [--expect successes=N] [--delta-u DV,DW]
 // Prints success rate, mean/median planning time and mean distance beside the
 // dissertation's SBMPC column; every plan is re-verified (replayed from its
 // controls and checked against FCL's exact collision queries). Each scenario is
 // an io::TypedScenario (world built by io::make_scenario), planned by one
 // io::ScenarioPlanner. --expect successes=N: exit 1 unless N plans succeed.
+// --delta-u DV,DW: also plan every scenario with delta-u sampling (sec. 5.2,
+// Fig. 5.3b; Problem::input_change = (DV m/s, DW rad/s)) and print control
+// smoothness (sum and max of |u_k+1 - u_k| over consecutive controls) and path
+// cost beside plain input sampling.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/io/run.hpp>
@@ -18,6 +22,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,6 +36,21 @@ namespace ex = sbmpc::examples;
 using sbmpc::Vec;
 using Model = sbmpc::models::Kinematic2D;
 namespace io = sbmpc::io;
+
+/// Control smoothness of one plan: sum and max of |u_k+1 - u_k| per input.
+struct Smoothness {
+  Vec<2> sum = Vec<2>::Zero(), max = Vec<2>::Zero();
+};
+template <class Plan>
+Smoothness smoothness(const Plan& plan) {
+  Smoothness s;
+  for (std::size_t k = 1; k < plan.controls.size(); ++k) {
+    const Vec<2> d = (plan.controls[k].input - plan.controls[k - 1].input).cwiseAbs();
+    s.sum += d;
+    s.max = s.max.cwiseMax(d);
+  }
+  return s;
+}
 
 struct Circle {
   double x, y, r;
@@ -57,8 +78,16 @@ int main(int argc, char** argv) {
   std::filesystem::path out_dir = "table_4_3_out";
   bool plot = true;
   ex::Expectations expect;
-  ex::Args args("[--count N] [--seed S] [--out DIR] [--no-plot] [--expect successes=N]");
+  std::optional<Vec<2>> delta_u;
+  ex::Args args("[--count N] [--seed S] [--out DIR] [--no-plot] [--expect successes=N] [--delta-u DV,DW]");
   args.value("--count", count).value("--seed", seed).value("--out", out_dir).flag("--no-plot", plot, false);
+  args.value("--delta-u", std::function<bool(const std::string&)>([&](const std::string& v) {
+    double a = 0, b = 0;
+    char tail = 0;
+    if (std::sscanf(v.c_str(), "%lf,%lf%c", &a, &b, &tail) != 2 || !(a >= 0) || !(b >= 0)) return false;
+    delta_u = Vec<2>(a, b);
+    return true;
+  }));
   expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (count < 1) {
@@ -79,6 +108,15 @@ int main(int argc, char** argv) {
   };
   std::vector<Shown> shown;
   io::ScenarioPlanner planner;  // one workspace for every scenario
+  // --delta-u: per setting (0 plain, 1 delta-u) over the scenarios both solve
+  struct Tally {
+    int solved = 0, verified = 0;
+    Vec<2> sum = Vec<2>::Zero(), max = Vec<2>::Zero();
+    double cost = 0.0;
+    std::vector<double> times;
+  };
+  Tally tally[2];
+  int both = 0;
   std::printf("Table 4.3 reproduction: %d scenarios, seed %lu\n", count, seed);
   for (int k = 0; k < count; ++k) {
     io::TypedScenario<Model> t;
@@ -87,6 +125,11 @@ int main(int argc, char** argv) {
     t.settings = settings;
     const auto circles = make_obstacles(rng, t.problem.start.head<2>(), t.problem.goal.position);
     for (const auto& c : circles) t.info.obstacles.emplace_back(sbmpc::collision::Sphere{Eigen::Vector3d(c.x, c.y, 0.0), c.r});
+    std::optional<io::TypedScenario<Model>> dt;
+    if (delta_u) {
+      dt = t;
+      dt->problem.input_change = *delta_u;
+    }
     const io::Scenario scenario = io::make_scenario(std::move(t));
     const auto& sc = scenario.as<Model>();
     const auto plan = planner.plan_plan(sc);
@@ -102,6 +145,27 @@ int main(int argc, char** argv) {
         shown.push_back(std::move(s));
       }
     }
+    if (dt) {
+      const io::Scenario ds = io::make_scenario(std::move(*dt));
+      const auto& dsc = ds.as<Model>();
+      const auto dplan = planner.plan_plan(dsc);
+      tally[0].solved += plan.status == sbmpc::PlanStatus::success;
+      tally[1].solved += dplan.status == sbmpc::PlanStatus::success;
+      tally[1].times.push_back(dplan.planning_time_s);
+      if (dplan.status == sbmpc::PlanStatus::success)
+        tally[1].verified += ex::verify(dsc.model, *dsc.world, dsc.problem, dsc.settings, dplan).empty() ? 1 : 0;
+      if (plan.status == sbmpc::PlanStatus::success && dplan.status == sbmpc::PlanStatus::success) {
+        ++both;
+        int i = 0;
+        for (const auto* p : {&plan, &dplan}) {
+          const Smoothness sm = smoothness(*p);
+          tally[i].sum += sm.sum;
+          tally[i].max = tally[i].max.cwiseMax(sm.max);
+          tally[i].cost += p->cost;
+          ++i;
+        }
+      }
+    }
     if ((k + 1) % 10 == 0 || k + 1 == count) std::fprintf(stderr, "\r  planned %d/%d", k + 1, count);
   }
   std::fprintf(stderr, "\n");
@@ -115,6 +179,23 @@ int main(int argc, char** argv) {
   std::printf("%-28s %14.0f\n", "median expansions", ex::median(expansions));
   std::printf("%-28s %10d/%d\n", "plans re-verified", verified, successes);
   std::printf("(dissertation: 2.93 GHz Core 2 Duo; here: this machine, one thread)\n");
+
+  if (delta_u) {
+    std::printf("\nDelta-u sampling (sec. 5.2, Fig. 5.3b): |du| <= (%.3g m/s, %.3g rad/s) per control\n", (*delta_u)[0],
+                (*delta_u)[1]);
+    std::printf("(smoothness and cost over the %d scenarios both settings solve; max over all of them)\n", both);
+    std::printf("%-36s %16s %16s\n", "", "plain u", "delta-u");
+    std::printf("%-36s %16d %16d\n", "successes", tally[0].solved, tally[1].solved);
+    std::printf("%-36s %16s %13d/%d\n", "plans re-verified", "-", tally[1].verified, tally[1].solved);
+    const double n = std::max(both, 1);
+    std::printf("%-36s %16.3f %16.3f\n", "mean sum |dv| per plan [m/s]", tally[0].sum[0] / n, tally[1].sum[0] / n);
+    std::printf("%-36s %16.3f %16.3f\n", "mean sum |dw| per plan [rad/s]", tally[0].sum[1] / n, tally[1].sum[1] / n);
+    std::printf("%-36s %16.3f %16.3f\n", "max |dv| [m/s]", tally[0].max[0], tally[1].max[0]);
+    std::printf("%-36s %16.3f %16.3f\n", "max |dw| [rad/s]", tally[0].max[1], tally[1].max[1]);
+    std::printf("%-36s %16.3f %16.3f\n", "mean path cost", tally[0].cost / n, tally[1].cost / n);
+    std::printf("%-36s %16.3f %16.3f\n", "median planning time [ms]", 1e3 * ex::median(times),
+                1e3 * ex::median(tally[1].times));
+  }
 
   if (plot && !shown.empty()) {
     ex::plot(SBMPC_SOURCE_DIR "/examples/plot_paths_2d.py", out_dir, "table_4_3_paths", [&](std::ostream& f) {
@@ -133,5 +214,5 @@ int main(int argc, char** argv) {
   }
   expect.check("successes", successes);
   const int outcome = expect.finish();
-  return verified == successes ? outcome : 1;
+  return verified == successes && tally[1].verified == tally[1].solved ? outcome : 1;
 }

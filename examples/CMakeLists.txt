@@ -18,7 +18,7 @@ endfunction()
 
 # Each CTest states the outcomes its run must reproduce (--expect KEY=VALUE,...,
 # examples/common.hpp Expectations): a changed success count or status fails it.
-sbmpc_add_example(01_table_4_3 01_table_4_3.cpp TEST_ARGS --count 5 --no-plot --expect successes=5)
+sbmpc_add_example(01_table_4_3 01_table_4_3.cpp TEST_ARGS --count 5 --no-plot --expect successes=5 --delta-u 0.5,0.1)
 sbmpc_add_example(02_openloop_fig_2_3_2_4 02_openloop_fig_2_3_2_4.cpp TEST_ARGS --no-plot)
 sbmpc_add_example(05_sec_4_3_1_obstacles 05_sec_4_3_1_obstacles.cpp
                   TEST_ARGS --count 5 --no-plot --expect decoupled=5,full=5)

@@ -114,7 +114,10 @@ int main(int argc, char** argv) {
       {"robust + 0.1 m margin, bare fallback", with(robust, [](auto& o) { o.clearance = 0.1; })},
       {"robust + replan every 0.5 s", with(robust, [](auto& o) { o.replan_period = 0.5; })},
       {"naive + replan every 0.5 s", with(naive, [](auto& o) { o.replan_period = 0.5; })},
+      {"robust + delta-u (0.5 m/s, 0.1 rad/s)", with(robust, [](auto& o) { o.input_change = {0.5, 0.1}; })},
   };
+  // Control smoothness of the applied commands per design: sum and max of |u_k+1 - u_k|.
+  std::vector<Vec<2>> du_sum(designs.size(), Vec<2>::Zero()), du_max(designs.size(), Vec<2>::Zero());
   std::vector<ex::LoopTally> tallies(designs.size());
   ex::LoopTally openloop;
   std::vector<double> reuse_exp, fresh_exp, reuse_ms, fresh_ms, ratio;
@@ -123,11 +126,16 @@ int main(int argc, char** argv) {
     const auto s = ex::loop2d_like(seed + static_cast<std::uint64_t>(n));
     openloop.add(open_loop(s), s.settings.control_period);
     for (std::size_t d = 0; d < designs.size(); ++d) {
-      if (quick && d != 4) continue;  // --quick: the robust loop only
+      if (quick && d != 4) continue;  // --quick: the robust loop only (design index 4)
       auto o = designs[d].options;
       o.measure_fresh = d == 4;
       const auto run = io::run_typed(s, s.model, o);
       tallies[d].add(run, s.settings.control_period, s.info.name);
+      for (std::size_t k = 1; k < run.controls.size(); ++k) {
+        const Vec<2> du = (run.controls[k].input - run.controls[k - 1].input).cwiseAbs();
+        du_sum[d] += du;
+        du_max[d] = du_max[d].cwiseMax(du);
+      }
       if (d != 4) continue;
       for (const auto& r : run.replans) {
         if (r.mode != ctl::StepMode::reroot || !r.fresh_expansions) continue;
@@ -154,6 +162,12 @@ int main(int argc, char** argv) {
   openloop.print("open loop: first plan, no replanning");
   for (std::size_t d = 0; d < designs.size(); ++d)
     if (tallies[d].runs > 0) tallies[d].print(designs[d].name);
+  std::printf("\napplied control smoothness (|u_k+1 - u_k| over consecutive commands):\n");
+  std::printf("  %-40s %14s %14s %10s %12s\n", "design", "sum|dv|/run", "sum|dw|/run", "max|dv|", "max|dw|");
+  for (std::size_t d = 0; d < designs.size(); ++d)
+    if (tallies[d].runs > 0)
+      std::printf("  %-40s %14.3f %14.3f %10.3f %12.3f\n", designs[d].name, du_sum[d][0] / tallies[d].runs,
+                  du_sum[d][1] / tallies[d].runs, du_max[d][0], du_max[d][1]);
   std::printf("\nruns not reaching the goal without contact:\n");
   for (std::size_t d = 0; d < designs.size(); ++d)
     if (!tallies[d].failures.empty()) std::printf("  %s: %s\n", designs[d].name, tallies[d].failures.c_str());

@@ -92,6 +92,13 @@ struct ControllerOptions {
   /// Fig. 4.3's failure (a larger B), applied only when needed.
   int retry_branching = 40;
   bool measure_fresh = false;    ///< on reroot steps, also run a fresh search and report its work
+  /// Delta-u sampling (Problem::input_change, sec. 5.2 / Fig. 5.3b): one bound
+  /// per input (empty: the problem's own input_change, by default plain input
+  /// sampling). Each search starts from the input the controller applied last
+  /// (Problem::start_input), and reroot() requires the reached node's input to
+  /// be that one, so successive commands of planned steps change by at most the
+  /// bound (fallback commands are not bounded).
+  std::vector<double> input_change;
 };
 
 /// What one step did (the run file's `replans` entry).
@@ -208,10 +215,12 @@ class RecedingHorizon {
     settings.time_limit = s.options.replan_budget;
     settings.max_expansions = s.options.replan_expansions;
     std::optional<PlanType> result;
+    if (s.has_last_input) s.problem.start_input = s.last_input;
     const auto t0 = std::chrono::steady_clock::now();
     const bool movers_moved = snapshot && s.any_moving;
     if (s.options.reuse && exact && !removed && !movers_moved && s.has_graph && !s.graph_bare) {
-      const std::size_t kept = s.planner.reroot(*s.predicted_node, s.predicted_time);
+      const std::size_t kept = s.planner.reroot(
+          *s.predicted_node, s.predicted_time, s.has_last_input ? std::optional<Input>(s.last_input) : std::nullopt);
       if (kept > 0) {
         rep.mode = StepMode::reroot;
         rep.reused_nodes = kept;
@@ -258,10 +267,16 @@ class RecedingHorizon {
       cmd.duration = clip(first.duration);
       remember(x, t, cmd, cmd.duration == first.duration ? &s.plan.node_states[1] : nullptr,
                t + first.duration);
+      s.last_input = cmd.input;
+      s.has_last_input = true;
       return cmd;
     }
     rep.mode = StepMode::fallback;
-    if (fallback(x, t, cmd)) return cmd;
+    if (fallback(x, t, cmd)) {
+      s.last_input = cmd.input;
+      s.has_last_input = true;
+      return cmd;
+    }
     rep.mode = StepMode::stuck;
     cmd.stuck = true;
     s.predicted.reset();
@@ -272,7 +287,7 @@ class RecedingHorizon {
   struct Shared {
     Shared(const M& m, const Problem<M>& p, const Settings<S>& st, double radius, ControllerOptions o)
         : model{m, {}},
-          problem{p.start, p.goal, p.state_bounds, p.input_bounds, p.start_time},
+          problem{p.start, p.goal, p.state_bounds, p.input_bounds, p.start_time, p.input_change, p.start_input},
           settings(resolve_grid(m, st)),
           options(o),
           world(radius + o.clearance),
@@ -290,6 +305,12 @@ class RecedingHorizon {
         inputs.push_back(u);
       }
       inputs.push_back(0.5 * (box.min + box.max));
+      if (!o.input_change.empty()) {
+        if (o.input_change.size() != static_cast<std::size_t>(I))
+          throw ProblemError("input_change", "needs " + std::to_string(I) + " entries, got " +
+                                                 std::to_string(o.input_change.size()));
+        for (int i = 0; i < I; ++i) problem.input_change[i] = o.input_change[static_cast<std::size_t>(i)];
+      }
     }
     PlanningModel model;
     Problem<PlanningModel> problem;
@@ -311,6 +332,8 @@ class RecedingHorizon {
     std::optional<State> predicted_node;  ///< the plan node it reaches (full first control only)
     double predicted_time = 0.0;
     double last_duration = 0.0;
+    bool has_last_input = false;
+    Input last_input = Input::Zero();  ///< the last command's input (delta-u: the next search's start_input)
   };
 
   static bool within(const State& a, const State& b, double tol) {

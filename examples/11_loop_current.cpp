@@ -12,8 +12,9 @@
 //  3. reuse: on re-rooted steps the same step is also searched from scratch
 //     (expansions and time, median and p90).
 //
-// Usage: 11_loop_current [--count N] [--seed S] [--quick] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]
-// --quick: the open loop and the robust (default) loop only.
+// Usage: 11_loop_current [--count N] [--seed S] [--quick] [--only D] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]
+// --quick: the open loop and the robust (default) loop only. --only D: also design D
+// (0-based; 8 is the robust loop with delta-u sampling).
 // --expect keys: robust.goal_clean (runs reaching the goal without contact),
 // robust.collisions, openloop.goal_clean.
 #include <cstdio>
@@ -81,12 +82,13 @@ ctl::Run<3, 2, 2> open_loop(const io::TypedScenario<Kinematic2D>& s) {
 int main(int argc, char** argv) {
   int count = 30;
   bool quick = false;
+  int only = -1;
   std::uint64_t seed = 1000;
   std::string out = "example_output/11_loop_current";
   bool no_plot = false;
   ex::Expectations expect;
-  ex::Args args("[--count N] [--seed S] [--quick] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
-  args.value("--count", count).value("--seed", seed).value("--out", out).flag("--no-plot", no_plot).flag("--quick", quick).help();
+  ex::Args args("[--count N] [--seed S] [--quick] [--only D] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
+  args.value("--count", count).value("--seed", seed).value("--out", out).flag("--no-plot", no_plot).flag("--quick", quick).value("--only", only).help();
   expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (count < 1) return std::fprintf(stderr, "--count: must be >= 1\n"), 2;
@@ -127,6 +129,7 @@ int main(int argc, char** argv) {
     openloop.add(open_loop(s), s.settings.control_period);
     for (std::size_t d = 0; d < designs.size(); ++d) {
       if (quick && d != 4) continue;  // --quick: the robust loop only (design index 4)
+      if (only >= 0 && static_cast<int>(d) != only && d != 4) continue;  // --only D: design D and the robust loop
       auto o = designs[d].options;
       o.measure_fresh = d == 4;
       const auto run = io::run_typed(s, s.model, o);

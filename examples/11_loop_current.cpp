@@ -12,8 +12,9 @@
 //  3. reuse: on re-rooted steps the same step is also searched from scratch
 //     (expansions and time, median and p90).
 //
-// Usage: 11_loop_current [--count N] [--seed S] [--quick] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]
-// --quick: the open loop and the robust (default) loop only.
+// Usage: 11_loop_current [--count N] [--seed S] [--quick] [--only D] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]
+// --quick: the open loop and the robust (default) loop only. --only D: also design D
+// (0-based; 8 is the robust loop with delta-u sampling).
 // --expect keys: robust.goal_clean (runs reaching the goal without contact),
 // robust.collisions, openloop.goal_clean.
 #include <cstdio>
@@ -81,12 +82,13 @@ ctl::Run<3, 2, 2> open_loop(const io::TypedScenario<Kinematic2D>& s) {
 int main(int argc, char** argv) {
   int count = 30;
   bool quick = false;
+  int only = -1;
   std::uint64_t seed = 1000;
   std::string out = "example_output/11_loop_current";
   bool no_plot = false;
   ex::Expectations expect;
-  ex::Args args("[--count N] [--seed S] [--quick] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
-  args.value("--count", count).value("--seed", seed).value("--out", out).flag("--no-plot", no_plot).flag("--quick", quick).help();
+  ex::Args args("[--count N] [--seed S] [--quick] [--only D] [--out DIR] [--no-plot] [--expect KEY=VALUE,...]");
+  args.value("--count", count).value("--seed", seed).value("--out", out).flag("--no-plot", no_plot).flag("--quick", quick).value("--only", only).help();
   expect.add_to(args);
   if (const auto status = args.parse(argc, argv)) return *status;
   if (count < 1) return std::fprintf(stderr, "--count: must be >= 1\n"), 2;
@@ -114,7 +116,10 @@ int main(int argc, char** argv) {
       {"robust + 0.1 m margin, bare fallback", with(robust, [](auto& o) { o.clearance = 0.1; })},
       {"robust + replan every 0.5 s", with(robust, [](auto& o) { o.replan_period = 0.5; })},
       {"naive + replan every 0.5 s", with(naive, [](auto& o) { o.replan_period = 0.5; })},
+      {"robust + delta-u (0.5 m/s, 0.1 rad/s)", with(robust, [](auto& o) { o.input_change = {0.5, 0.1}; })},
   };
+  // Control smoothness of the applied commands per design: sum and max of |u_k+1 - u_k|.
+  std::vector<Vec<2>> du_sum(designs.size(), Vec<2>::Zero()), du_max(designs.size(), Vec<2>::Zero());
   std::vector<ex::LoopTally> tallies(designs.size());
   ex::LoopTally openloop;
   std::vector<double> reuse_exp, fresh_exp, reuse_ms, fresh_ms, ratio;
@@ -123,11 +128,17 @@ int main(int argc, char** argv) {
     const auto s = ex::loop2d_like(seed + static_cast<std::uint64_t>(n));
     openloop.add(open_loop(s), s.settings.control_period);
     for (std::size_t d = 0; d < designs.size(); ++d) {
-      if (quick && d != 4) continue;  // --quick: the robust loop only
+      if (quick && d != 4) continue;  // --quick: the robust loop only (design index 4)
+      if (only >= 0 && static_cast<int>(d) != only && d != 4) continue;  // --only D: design D and the robust loop
       auto o = designs[d].options;
       o.measure_fresh = d == 4;
       const auto run = io::run_typed(s, s.model, o);
       tallies[d].add(run, s.settings.control_period, s.info.name);
+      for (std::size_t k = 1; k < run.controls.size(); ++k) {
+        const Vec<2> du = (run.controls[k].input - run.controls[k - 1].input).cwiseAbs();
+        du_sum[d] += du;
+        du_max[d] = du_max[d].cwiseMax(du);
+      }
       if (d != 4) continue;
       for (const auto& r : run.replans) {
         if (r.mode != ctl::StepMode::reroot || !r.fresh_expansions) continue;
@@ -154,6 +165,12 @@ int main(int argc, char** argv) {
   openloop.print("open loop: first plan, no replanning");
   for (std::size_t d = 0; d < designs.size(); ++d)
     if (tallies[d].runs > 0) tallies[d].print(designs[d].name);
+  std::printf("\napplied control smoothness (|u_k+1 - u_k| over consecutive commands):\n");
+  std::printf("  %-40s %14s %14s %10s %12s\n", "design", "sum|dv|/run", "sum|dw|/run", "max|dv|", "max|dw|");
+  for (std::size_t d = 0; d < designs.size(); ++d)
+    if (tallies[d].runs > 0)
+      std::printf("  %-40s %14.3f %14.3f %10.3f %12.3f\n", designs[d].name, du_sum[d][0] / tallies[d].runs,
+                  du_sum[d][1] / tallies[d].runs, du_max[d][0], du_max[d][1]);
   std::printf("\nruns not reaching the goal without contact:\n");
   for (std::size_t d = 0; d < designs.size(); ++d)
     if (!tallies[d].failures.empty()) std::printf("  %s: %s\n", designs[d].name, tallies[d].failures.c_str());

@@ -340,7 +340,7 @@ TEST_CASE("hardening: unknown fields warn with the nearest known name; strict re
 
 TEST_CASE("hardening: closed-loop members are known fields", "[hardening][io]") {
   json j = table43();
-  j["current"] = {{"velocity", {0.2, -0.1}}, {"anything", 1}};  // not looked into
+  j["current"] = {{"velocity", {0.2, -0.1}}};
   j["sensing"] = {{"range", 5.0}};
   j["plant"] = {{"model", "kinematic2d"}};
   j["loop"] = {{"max_time", 120.0}};
@@ -349,6 +349,13 @@ TEST_CASE("hardening: closed-loop members are known fields", "[hardening][io]") 
   std::vector<io::ParseWarning> w;
   CHECK_NOTHROW(parse(j, &w, true));
   CHECK(w.empty());
+  // Inside the closed-loop objects the members are checked too.
+  j["current"]["anything"] = 1;
+  j["loop"]["replan_budjet"] = 0.1;
+  (void)parse(j, &w);
+  REQUIRE(w.size() == 2);
+  CHECK(w[0].field == "current.anything");
+  CHECK(w[1].message == "loop.replan_budjet: unknown field, ignored (did you mean `replan_budget`?)");
 }
 
 TEST_CASE("hardening: every member of a result or run file is known to the controls reader", "[hardening][io]") {

@@ -117,6 +117,7 @@ sbmpc::Settings<2> lattice_settings(int branching, int steps) {
   s.control_period = steps;
   s.g_weight = 1.0;
   s.h_weight = 1.0;
+  s.max_refinements = 0;  // the graph of the first `branching` samples (the refinement tests set it)
   return s;
 }
 
@@ -1196,4 +1197,128 @@ TEST_CASE("delta-u on the position lattice: edges meet at exact states with othe
     check_smooth(plan.controls, Vec<2>(0, 0), pr.input_change);
   }
   CHECK(solved >= 10);
+}
+
+// --- Refinement (completeness, Settings::max_refinements) --------------------------
+
+TEST_CASE("a refined search equals Dijkstra over the refined samples, and the coarser graph has no path",
+          "[search][oracle][refine]") {
+  // On the lattice every edge is exact, so after r doublings the search is LPA* over
+  // "lattice + the first B 2^r Halton samples": Dijkstra over that sample set is the
+  // truth, and the graph of the previous level must have had no path at all.
+  const LatticeModel m;
+  int refined = 0, unrefined = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+    const int b = 3 + static_cast<int>(seed % 3);  // B = 3 runs dry on every query here, B = 5 on none
+    auto s = lattice_settings(b, 2);
+    s.max_refinements = 4;
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
+    const auto pr = random_lattice_problem(rng, m);
+    if (!world.point_free(pr.start)) continue;
+    const auto plan = planner.plan(pr);
+    const std::size_t r = plan.refinements;
+    REQUIRE(planner.samples().size() == static_cast<std::size_t>(b) << r);
+    const std::vector<Vec<2>> all = planner.samples();
+    const double oracle = dijkstra(m, world, all, pr.start, pr.goal, 2, pr.state_bounds);
+    if (r > 0) {
+      const std::vector<Vec<2>> coarser(all.begin(), all.begin() + static_cast<long>(all.size() / 2));
+      CHECK(std::isinf(dijkstra(m, world, coarser, pr.start, pr.goal, 2, pr.state_bounds)));
+    }
+    if (std::isinf(oracle)) {
+      CHECK(plan.status == sbmpc::PlanStatus::no_path);
+      CHECK(r == 4);  // no_path only at the floor
+      continue;
+    }
+    REQUIRE(plan.status == sbmpc::PlanStatus::success);
+    CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+    check_plan_executable(m, world, plan, pr, s);
+    check_one_node_per_cell(planner, m);
+    REQUIRE(planner.check_invariants().empty());
+    (r > 0 ? refined : unrefined) += 1;
+  }
+  UNSCOPED_INFO("refined " << refined << ", unrefined " << unrefined);
+  CHECK(refined >= 5);  // the property is exercised
+  CHECK(unrefined >= 1);
+}
+
+TEST_CASE("refinement rescues 2-D kinematic searches that run dry, and changes nothing else", "[search][refine]") {
+  const sbmpc::models::Kinematic2D m;
+  int rescued = 0, same = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 40, 1.0, 19.0, 0.5, 1.5);
+    sbmpc::Settings<3> s;  // Table 4.2 with B = 3: sparse enough to run dry often
+    s.branching = 3;
+    s.max_expansions = 200000;
+    s.time_limit = 0;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem pr;
+    pr.start = Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng));
+    pr.goal = {Vec<2>(20, 20), 0.5};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    if (!world.point_free(Vec<2>(0, 0))) continue;
+    s.max_refinements = 0;  // the dissertation's search
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> plain(m, world, s);
+    const auto a = plain.plan(pr);
+    s.max_refinements = 5;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> refining(m, world, s);
+    const auto b = refining.plan(pr);
+    REQUIRE(a.status != sbmpc::PlanStatus::limit_reached);
+    CHECK(a.refinements == 0);
+    if (a.status == sbmpc::PlanStatus::success) {
+      // Never worse: a search that reaches the goal never refines, so it is the same plan.
+      REQUIRE(b.status == sbmpc::PlanStatus::success);
+      CHECK(b.refinements == 0);
+      CHECK(b.cost == a.cost);
+      CHECK(b.expansions == a.expansions);
+      REQUIRE(b.controls.size() == a.controls.size());
+      for (std::size_t i = 0; i < a.controls.size(); ++i) CHECK(b.controls[i].input == a.controls[i].input);
+      ++same;
+      continue;
+    }
+    REQUIRE(b.refinements > 0);  // it ran dry, so it refined
+    if (b.status == sbmpc::PlanStatus::no_path) {
+      CHECK(b.refinements == 5);
+      continue;
+    }
+    REQUIRE(b.status == sbmpc::PlanStatus::success);
+    check_plan_executable(m, world, b, pr, s);  // replays bit for bit, in bounds, free, in the goal
+    check_one_node_per_cell(refining, m);
+    REQUIRE(refining.check_invariants().empty());
+    REQUIRE(refining.samples().size() == 3u << b.refinements);
+    ++rescued;
+  }
+  UNSCOPED_INFO("rescued " << rescued << ", unchanged " << same);
+  CHECK(rescued >= 3);
+  CHECK(same >= 3);
+}
+
+TEST_CASE("an unreachable goal ends no_path at the refinement floor", "[search][refine][status]") {
+  const LatticeModel m;
+  Circles walled;  // a closed ring of circles around the goal
+  for (int i = 0; i < 64; ++i) {
+    const double a = i * 2 * std::numbers::pi / 64;
+    walled.balls.push_back({Vec<2>(15 + 6 * std::cos(a), 15 + 6 * std::sin(a)), 0.9});
+  }
+  auto s = lattice_settings(3, 1);
+  sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
+  pr.start = Vec<2>(2, 2);
+  pr.goal = {Vec<2>(15, 15), 1.0};
+  pr.state_bounds = m.default_state_bounds();
+  pr.input_bounds = m.default_input_bounds();
+  for (const int k : {0, 1, 3}) {
+    s.max_refinements = k;
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, walled, s);
+    const auto plan = planner.plan(pr);
+    CHECK(plan.status == sbmpc::PlanStatus::no_path);
+    CHECK(plan.refinements == static_cast<std::size_t>(k));
+    CHECK(planner.samples().size() == (3u << k));
+    REQUIRE(planner.check_invariants().empty());
+  }
+  s.max_refinements = 31;
+  CHECK_THROWS_WITH((sbmpc::Sbmpo<LatticeModel, Circles>(m, walled, s)), Catch::Contains("max_refinements"));
 }

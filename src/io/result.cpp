@@ -116,6 +116,7 @@ std::string result_to_json(const Result& r) {
   j["planning_time_s"] = r.planning_time_s;
   j["expansions"] = r.expansions;
   j["nodes"] = r.nodes;
+  j["refinements"] = r.refinements;
   auto controls = ojson::array();
   for (const auto& c : r.controls) {
     ojson e;
@@ -180,6 +181,8 @@ Result parse_result(std::string_view text) {
   constexpr long long big = std::numeric_limits<long long>::max();
   r.expansions = static_cast<std::size_t>(detail::get_integer(required(doc, "", "expansions"), "expansions", 0, big));
   r.nodes = static_cast<std::size_t>(detail::get_integer(required(doc, "", "nodes"), "nodes", 0, big));
+  if (const json* v = member(doc, "refinements"))  // optional: added after sbmpc-result/1's first files
+    r.refinements = static_cast<std::size_t>(detail::get_integer(*v, "refinements", 0, big));
   r.controls = parse_control_array(doc, input_dim, r.integration_step);
   const json& tr = required(doc, "", "trajectory");
   if (!tr.is_array()) fail("trajectory", "expected an array, got " + detail::type_word(tr));
@@ -227,7 +230,7 @@ ControlSequence parse_controls(std::string_view text, int input_dim, const Parse
   // A result (sbmpc-result/1) or a run file (sbmpc-run/1) is a controls file as it is.
   detail::check_known_keys(doc, "",
                            {"integrator", "integration_step", "controls", "format", "scenario", "model", "status",
-                            "cost", "path_length", "planning_time_s", "expansions", "nodes", "trajectory",
+                            "cost", "path_length", "planning_time_s", "expansions", "nodes", "refinements", "trajectory",
                             "violation", "goal_reached", "plant", "replans"},
                            diag);
   ControlSequence cs;

@@ -186,7 +186,8 @@ Settings<M::state_dim> parse_planner(const json* j, const M& model, detail::Diag
   detail::require_object(*j, path);
   detail::check_known_keys(*j, path,
                            {"branching", "grid_resolution", "integrator", "integration_step", "control_period",
-                            "g_weight", "h_weight", "max_expansions", "time_limit", "max_graph_bytes"},
+                            "g_weight", "h_weight", "max_expansions", "time_limit", "max_graph_bytes",
+                            "max_refinements"},
                            diag);
   auto field = [&](std::string_view key) -> std::pair<const json*, std::string> {
     return {member(*j, key), member_path(path, key)};
@@ -215,6 +216,7 @@ Settings<M::state_dim> parse_planner(const json* j, const M& model, detail::Diag
   if (auto [v, p] = field("time_limit"); v) s.time_limit = get_number(*v, p);
   if (auto [v, p] = field("max_graph_bytes"); v)
     s.max_graph_bytes = static_cast<std::size_t>(detail::get_integer(*v, p, 1, std::numeric_limits<long long>::max()));
+  if (auto [v, p] = field("max_refinements"); v) s.max_refinements = static_cast<int>(detail::get_integer(*v, p, 0, 30));
   return s;
 }
 
@@ -475,6 +477,7 @@ ojson planner_json(const M& model, const Settings<M::state_dim>& s) {
   if (s.max_expansions != d.max_expansions) p["max_expansions"] = s.max_expansions;
   if (s.time_limit != d.time_limit) p["time_limit"] = s.time_limit;
   if (s.max_graph_bytes != d.max_graph_bytes) p["max_graph_bytes"] = s.max_graph_bytes;
+  if (s.max_refinements != d.max_refinements) p["max_refinements"] = s.max_refinements;
   return p;
 }
 

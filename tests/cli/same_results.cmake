@@ -3,7 +3,8 @@
 # check: status, cost, path_length, expansions, nodes and a digest of controls and
 # trajectory, per file). Fails on any difference, a missing result, or a batch that
 # rejected a file. The scenarios are planned from copies with `planner.time_limit`
-# 0 (budgets in expansions only): the reference holds no limit_reached result, so
+# 0 (budgets in expansions only) and `planner.max_refinements` 0 (the dissertation's search,
+# which the reference recorded; a refining search differs only where it answered no_path): the reference holds no limit_reached result, so
 # no reference search ended on the clock, and a loaded machine must not end one
 # (table-4.4/021 needs about 1e5 expansions, near the default 10 s when the cores are busy).
 #   cmake -DSBMPC=<exe> -DPYTHON=<python3> -DDATA_DIR=tests/data -DWORK_DIR=dir
@@ -31,6 +32,7 @@ out = pathlib.Path(sys.argv[1])
 for f in sys.argv[2:]:
     d = json.loads(pathlib.Path(f).read_text())
     d.setdefault("planner", {})["time_limit"] = 0
+    d["planner"]["max_refinements"] = 0  # the reference is the dissertation's search (no refinement)
     (out / pathlib.Path(f).name).write_text(json.dumps(d))
 ]=] "${in}" ${originals} RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc STREQUAL "0")

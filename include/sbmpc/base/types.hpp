@@ -81,6 +81,15 @@ struct Settings {
   /// counted by capacity) exceeds it. Checked between expansions, so it can be
   /// exceeded by one expansion's B nodes and edges (and a pool's growth step).
   std::size_t max_graph_bytes = std::size_t{4} << 30;
+  /// Completeness (issue 13): when the open list runs dry before the goal is
+  /// reached, the search doubles its input samples with the next points of
+  /// the same Halton sequence (only the new samples are integrated, from
+  /// every expanded node) and continues LPA* on the same graph, up to this
+  /// many times. The floor: `branching * 2^max_refinements` samples, capped
+  /// by max_branching and max_steps_per_expansion (validate.hpp); only then
+  /// is the answer no_path. 0 is the dissertation's behaviour (Fig. 4.3:
+  /// no_path as soon as the open list is empty).
+  int max_refinements = 5;
 
   /// Number of integration steps per edge (control_period / integration_step, rounded).
   [[nodiscard]] int steps_per_edge() const {
@@ -123,6 +132,7 @@ struct Plan {
   double planning_time_s = 0.0;
   std::size_t expansions = 0;        ///< priority-queue pops (Alg. 2 iterations)
   std::size_t nodes = 0;             ///< nodes created in the graph
+  std::size_t refinements = 0;       ///< sample doublings made (Settings::max_refinements)
   std::vector<ControlSegment<InputDim>> controls;
   std::vector<TrajectoryPoint<StateDim>> trajectory;
   /// The exact states the search stored at the nodes of the path, start first

@@ -39,6 +39,12 @@
 ///    durations of the edges to it; each integration step is checked over
 ///    its time span, and an in-edge is usable at an expanded node only when
 ///    it reaches the node's state at the node's time.
+///  - Refinement (completeness, Settings::max_refinements): when the open
+///    list runs dry before the goal is reached, the B samples become 2B with
+///    the next points of the same Halton sequence. Every expanded node gets
+///    out-edges for the new samples only (integrated from its current state,
+///    so the invariant above holds) and LPA* continues on the same graph; a
+///    search that reaches the goal without refining is unchanged bit for bit.
 ///  - Receding horizon (Algorithm 1): reroot() makes the node the vehicle
 ///    reached the new start, keeping the subtree of the search below it
 ///    (its states, edges and costs stay exact, so plans still replay bit for
@@ -73,6 +79,7 @@
 #include <cstdint>
 #include <optional>
 #include <set>
+#include <span>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -321,6 +328,7 @@ class Sbmpo {
     out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.expansions = expansions_;
     out.nodes = node_count();
+    out.refinements = refinements_;
     if (out.status == PlanStatus::success) extract(out);
     return out;
   }
@@ -355,7 +363,8 @@ class Sbmpo {
   [[nodiscard]] const State& node_state(std::size_t i) const { return nodes_[i + first_real].x; }
   /// The input of node `i`'s best in-edge (the start: start_input); used by delta-u sampling.
   [[nodiscard]] const Input& node_input(std::size_t i) const { return nodes_[i + first_real].u; }
-  /// The samples used at every expansion (first `branching` Halton points): inputs,
+  /// The samples used at every expansion (the first `branching` Halton points,
+  /// `branching * 2^refinements` after refinements): inputs,
   /// or with delta-u sampling (Problem::input_change) input changes in [-input_change, input_change].
   [[nodiscard]] const std::vector<Input>& samples() const { return samples_; }
 
@@ -467,17 +476,16 @@ class Sbmpo {
     HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
     input_box_ = sampling_bounds(*model_, problem_.input_bounds);
     delta_u_ = problem_.input_change.array().isFinite().any();
-    if (delta_u_) {
-      Bounds<I> box = input_box_;  // delta-u coordinates sample the change
+    sample_box_ = input_box_;
+    if (delta_u_) {  // delta-u coordinates sample the change
       for (int i = 0; i < I; ++i)
         if (std::isfinite(problem_.input_change[i])) {
-          box.min[i] = -problem_.input_change[i];
-          box.max[i] = problem_.input_change[i];
+          sample_box_.min[i] = -problem_.input_change[i];
+          sample_box_.max[i] = problem_.input_change[i];
         }
-      sampler.generate(box, samples_);
-    } else {
-      sampler.generate(input_box_, samples_);
     }
+    sampler.generate(sample_box_, samples_);
+    refinements_ = 0;
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
     nodes_.clear();
     edges_.clear();
@@ -522,16 +530,25 @@ class Sbmpo {
   }
 
   // --- Algorithm 2 -----------------------------------------------------------
+  /// time_limit has passed (checked between expansions: one can take long,
+  /// B x steps per edge up to validate()'s ceiling).
+  [[nodiscard]] bool out_of_time(std::chrono::steady_clock::time_point t0) const {
+    return settings_.time_limit > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > settings_.time_limit;
+  }
+
   PlanStatus compute_shortest_path(std::chrono::steady_clock::time_point t0) {
-    const bool timed = settings_.time_limit > 0.0;
     for (;;) {
       const Node& goal = nodes_[goal_id];
-      if (!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) break;
-      if (heap_.empty()) break;
+      if ((!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) || heap_.empty()) {
+        if (std::isfinite(goal.g)) break;
+        const Refinement r = refine(t0);  // the open list ran dry: more samples (or the floor)
+        if (r == Refinement::floor) break;
+        if (r == Refinement::limit) return PlanStatus::limit_reached;
+        continue;
+      }
       if (expansions_ >= settings_.max_expansions) return PlanStatus::limit_reached;
-      if (timed &&  // every expansion: one can take long (B x steps per edge up to validate()'s ceiling)
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > settings_.time_limit)
-        return PlanStatus::limit_reached;
+      if (out_of_time(t0)) return PlanStatus::limit_reached;
       if (graph_bytes() > settings_.max_graph_bytes) return PlanStatus::limit_reached;
       ++expansions_;
       const std::uint32_t v = heap_.top();
@@ -549,6 +566,43 @@ class Sbmpo {
       drain_pending();
     }
     return std::isfinite(nodes_[goal_id].g) ? PlanStatus::success : PlanStatus::no_path;
+  }
+
+  enum class Refinement : std::uint8_t { refined, floor, limit };
+  /// Double the samples (Settings::max_refinements): append the next points of
+  /// the Halton sequence the B samples started, integrate only those from every
+  /// expanded node's current state and update the targets (LPA* edge
+  /// insertions). `floor` when no more samples are allowed; `limit` when
+  /// time_limit or max_graph_bytes ran out meanwhile (checked per node).
+  Refinement refine(std::chrono::steady_clock::time_point t0) {
+    const std::size_t old = samples_.size();
+    const double per_expansion = max_steps_per_expansion / std::max<std::uint32_t>(steps_per_edge_, 1);
+    const auto ceiling = static_cast<std::size_t>(std::min<double>(max_branching, per_expansion));
+    const std::size_t target = std::min(2 * old, ceiling);
+    if (refinements_ >= static_cast<std::size_t>(settings_.max_refinements) || target <= old)
+      return Refinement::floor;
+    samples_.resize(target);
+    HaltonSampler<I> sampler(old + 1);  // reset() took indices 1..old
+    sampler.generate(sample_box_, std::span<Input>(samples_).subspan(old));
+    ++refinements_;
+    const auto count = static_cast<std::uint32_t>(nodes_.size());  // nodes made here are unexpanded
+    for (std::uint32_t v = first_real; v < count; ++v) {
+      if (!nodes_[v].expanded) continue;
+      if (out_of_time(t0) || graph_bytes() > settings_.max_graph_bytes) return Refinement::limit;
+      const auto own_cell = grid_.cell_of(nodes_[v].x);
+      for (auto s = static_cast<std::uint32_t>(old); s < samples_.size(); ++s) {
+        const Input u = edge_input(nodes_[v], s);
+        const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
+        if (!r.valid) continue;
+        nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
+        const std::uint32_t w = target_of(r, own_cell);
+        if (w == npos) continue;
+        add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
+        update_vertex(w);
+      }
+    }
+    drain_pending();
+    return Refinement::refined;
   }
 
   /// UpdateVertex of LPA*: recompute rhs (eq. 3.6) and the node's queue membership.
@@ -849,6 +903,8 @@ class Sbmpo {
   std::vector<Input> samples_;
   bool delta_u_ = false;   ///< delta-u sampling (some problem_.input_change finite)
   Bounds<I> input_box_{};  ///< sampled input box: delta-u clamps to it
+  Bounds<I> sample_box_{}; ///< the box the Halton samples are scaled into (delta-u: the changes)
+  std::size_t refinements_ = 0;  ///< sample doublings of the graph in use (refine())
   std::uint32_t steps_per_edge_ = 0;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;

@@ -78,6 +78,8 @@ void validate(const Settings<S>& s) {
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
     throw ProblemError("control_period", "must be a whole multiple of integration_step (" + num(s.control_period) +
                                              " / " + num(s.integration_step) + " = " + num(ratio) + ")");
+  if (s.max_refinements < 0 || s.max_refinements > 30)
+    throw ProblemError("max_refinements", "must be in [0, 30], got " + std::to_string(s.max_refinements));
   if (!(s.g_weight >= 0.0) || !std::isfinite(s.g_weight))
     throw ProblemError("g_weight", "must be finite and >= 0, got " + num(s.g_weight));
   if (!(s.h_weight >= 0.0) || !std::isfinite(s.h_weight))

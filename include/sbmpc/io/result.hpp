@@ -67,6 +67,7 @@ struct Result {
   double planning_time_s = 0.0;
   std::size_t expansions = 0;
   std::size_t nodes = 0;
+  std::size_t refinements = 0;  ///< sample doublings the search made (0 in files without the member)
   std::vector<ControlRecord> controls;
   std::vector<StateRecord> trajectory;
   /// Present iff status == simulated (`violation`, `goal_reached` in the file).
@@ -89,6 +90,7 @@ template <int StateDim, int InputDim>
   r.planning_time_s = plan.planning_time_s;
   r.expansions = plan.expansions;
   r.nodes = plan.nodes;
+  r.refinements = plan.refinements;
   r.controls.reserve(plan.controls.size());
   for (const auto& c : plan.controls) r.controls.push_back({c.t, c.duration, c.input});
   r.trajectory.reserve(plan.trajectory.size());

@@ -66,10 +66,13 @@ using Input = Vec<5>;
 constexpr double deg = std::numbers::pi / 180.0;
 using sbmpc::examples::Scene;
 
-/// Table 4.7 (the NPS AUV II models' default settings) with an expansion budget instead of a wall-clock limit.
+/// Table 4.7 (the NPS AUV II models' default settings) with an expansion budget instead of a
+/// wall-clock limit, and the dissertation's search: no refinement when the graph runs dry
+/// (with the default max_refinements the full model finds the open-water path, B = 40).
 sbmpc::Settings<12> table_4_7(std::size_t max_expansions) {
   auto s = sbmpc::default_settings(Full{});
   s.max_expansions = max_expansions;
+  s.max_refinements = 0;
   s.time_limit = 0.0;  // the expansion budget bounds the search
   return s;
 }

@@ -170,13 +170,21 @@ TEST_CASE("nps planning: decoupled plans carry the pinned bow planes", "[nps][pl
 TEST_CASE("nps planning: a start with no admissible 10-s control is no_path, not an error", "[nps][planning]") {
   // sec-4.3.1-decoupled/051: every sampled control from the start hits an obstacle
   // or leads into a dead end within a few expansions (the decoupled model turns
-  // slowly at 1.5 m/s); the search exhausts its graph.
+  // slowly at 1.5 m/s); the dissertation's search exhausts its graph.
   const auto sc = load_typed<Decoupled>("sec-4.3.1-decoupled", 51);
-  sbmpc::Sbmpo<Decoupled, col::World> planner(sc.model, *sc.world, sc.settings);
+  auto s = sc.settings;
+  s.max_refinements = 0;
+  sbmpc::Sbmpo<Decoupled, col::World> planner(sc.model, *sc.world, s);
   const auto plan = planner.plan(sc.problem);
   CHECK(plan.status == sbmpc::PlanStatus::no_path);
   CHECK(plan.expansions < 100);
   CHECK(plan.controls.empty());
+  // Refining (the default) adds samples until an admissible control appears: a plan
+  // that replays exactly and passes the independent (FCL) checks.
+  sbmpc::Sbmpo<Decoupled, col::World> refining(sc.model, *sc.world, sc.settings);
+  const auto refined = refining.plan(sc.problem);
+  CHECK(refined.refinements > 0);
+  require_valid_plan(sc.model, *sc.world, sc.problem, sc.settings, refined);
 }
 
 namespace {

@@ -38,8 +38,8 @@ TEST_CASE("result: JSON has exactly the format's fields, in order", "[io][result
   const auto ordered = nlohmann::ordered_json::parse(io::result_to_json(sample_result()));
   for (const auto& [k, v] : ordered.items()) keys.push_back(k);
   CHECK(keys == std::vector<std::string>{"format", "scenario", "model", "status", "integrator", "integration_step",
-                                         "cost", "path_length", "planning_time_s", "expansions", "nodes", "controls",
-                                         "trajectory"});
+                                         "cost", "path_length", "planning_time_s", "expansions", "nodes", "refinements",
+                                         "controls", "trajectory"});
   CHECK(j["format"] == "sbmpc-result/1");
   CHECK(j["status"] == "success");
   CHECK(j["integrator"] == "rk4");

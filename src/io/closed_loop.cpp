@@ -46,23 +46,8 @@ std::string run_json(const std::string& scenario, std::string_view model, std::s
   j["status"] = to_string(run.status);
   j["integrator"] = to_string(settings.integrator);
   j["integration_step"] = settings.integration_step;
-  ojson controls = ojson::array();
-  for (const auto& c : run.controls) {
-    ojson e;
-    e["t"] = c.t;
-    e["duration"] = c.duration;
-    e["input"] = vec(c.input);
-    controls.push_back(std::move(e));
-  }
-  j["controls"] = std::move(controls);
-  ojson trajectory = ojson::array();
-  for (const auto& p : run.trajectory) {
-    ojson e;
-    e["t"] = p.t;
-    e["state"] = vec(p.state);
-    trajectory.push_back(std::move(e));
-  }
-  j["trajectory"] = std::move(trajectory);
+  j["controls"] = detail::controls_json(run.controls);
+  j["trajectory"] = detail::trajectory_json(run.trajectory);
   ojson replans = ojson::array();
   for (const auto& r : run.replans) {
     ojson e;

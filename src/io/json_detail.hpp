@@ -90,4 +90,32 @@ void check_known_keys(const json& obj, const std::string& path, std::initializer
 /// A vector as a JSON array (infinite entries as null).
 [[nodiscard]] nlohmann::ordered_json to_json_array(const Eigen::VectorXd& v);
 
+/// The `controls` array of a result or run file: `{t, duration, input}` per
+/// control (any records with those members: io::ControlRecord, ControlSegment<I>).
+template <class Controls>
+[[nodiscard]] nlohmann::ordered_json controls_json(const Controls& controls) {
+  auto out = nlohmann::ordered_json::array();
+  for (const auto& c : controls) {
+    nlohmann::ordered_json e;
+    e["t"] = c.t;
+    e["duration"] = c.duration;
+    e["input"] = to_json_array(Eigen::VectorXd(c.input));
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+/// The `trajectory` array of a result or run file: `{t, state}` per integration step.
+template <class Trajectory>
+[[nodiscard]] nlohmann::ordered_json trajectory_json(const Trajectory& trajectory) {
+  auto out = nlohmann::ordered_json::array();
+  for (const auto& p : trajectory) {
+    nlohmann::ordered_json e;
+    e["t"] = p.t;
+    e["state"] = to_json_array(Eigen::VectorXd(p.state));
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 }  // namespace sbmpc::io::detail

@@ -55,8 +55,6 @@ std::vector<ControlRecord> parse_control_array(const json& doc, int input_dim, d
   return out;
 }
 
-ojson vec_json(const Eigen::VectorXd& v) { return detail::to_json_array(v); }
-
 }  // namespace
 
 std::string_view to_string(ResultStatus s) {
@@ -117,23 +115,8 @@ std::string result_to_json(const Result& r) {
   j["expansions"] = r.expansions;
   j["nodes"] = r.nodes;
   j["refinements"] = r.refinements;
-  auto controls = ojson::array();
-  for (const auto& c : r.controls) {
-    ojson e;
-    e["t"] = c.t;
-    e["duration"] = c.duration;
-    e["input"] = vec_json(c.input);
-    controls.push_back(std::move(e));
-  }
-  j["controls"] = std::move(controls);
-  auto trajectory = ojson::array();
-  for (const auto& p : r.trajectory) {
-    ojson e;
-    e["t"] = p.t;
-    e["state"] = vec_json(p.state);
-    trajectory.push_back(std::move(e));
-  }
-  j["trajectory"] = std::move(trajectory);
+  j["controls"] = detail::controls_json(r.controls);
+  j["trajectory"] = detail::trajectory_json(r.trajectory);
   if (r.simulation) {
     if (r.simulation->violation) {
       ojson v;

@@ -5,6 +5,21 @@ option(SBMPC_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPC_BUILD_EXAMPLES "Build the dissertation reproductions" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 option(SBMPC_BUILD_CLI "Build the sbmpc command-line tool" ${PROJECT_IS_TOP_LEVEL})
+# Python bindings (src/python): on by default when pybind11 and the Python headers are found.
+# /usr/bin/python3 (Debian's, for which pybind11-dev and python3-numpy are installed) is
+# preferred over another python3 first on PATH; set Python3_EXECUTABLE to choose another.
+set(_sbmpc_python_default OFF)
+if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED SBMPC_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(_sbmpc_python_default ON)
+  endif()
+endif()
+option(SBMPC_BUILD_PYTHON "Build the Python bindings (needs pybind11 and the Python headers)" ${_sbmpc_python_default})
 option(SBMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 # libFuzzer targets in tests/fuzz (clang only; the corpus replay tests are built in every build).
 option(SBMPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
@@ -87,6 +102,15 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfigVersion.
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sbmpcConfigVersion.cmake
         DESTINATION ${SBMPC_CMAKE_DIR})
+
+if(SBMPC_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  add_subdirectory(src/python)
+endif()
 
 if(SBMPC_BUILD_TESTS)
   enable_testing()

@@ -4,7 +4,9 @@
 set -euo pipefail
 packages=(build-essential clang cmake libeigen3-dev libfcl-dev libccd-dev nlohmann-json3-dev libcli11-dev
           catch2 libbenchmark-dev python3-matplotlib
+          pybind11-dev python3-dev python3-numpy python3-pytest
           libnlopt-cxx-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)
+# pybind11, the Python headers, numpy and pytest: the Python package (src/python) and its tests
 # NLopt, OMPL and the boost libraries OMPL's CMake config links: the section 4.1 baselines in benchmarks/
 missing=()
 for p in "${packages[@]}"; do

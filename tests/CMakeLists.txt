@@ -42,6 +42,11 @@ sbmpc_add_test(test_nps_auv2 CORE test_nps_auv2.cpp)
 sbmpc_add_test(test_closed_loop test_closed_loop.cpp)
 target_link_libraries(test_closed_loop PRIVATE nlohmann_json::nlohmann_json)
 
+# ---- Python package tests (tests/python, label `python`) ----
+if(TARGET sbmpc_python)
+  add_subdirectory(python)
+endif()
+
 # ---- Command-line tests (exit codes of `sbmpc`, see tests/cli/*.cmake) ----
 if(TARGET sbmpc_cli)
   set(SBMPC_CLI_DATA ${CMAKE_SOURCE_DIR}/tests/data)

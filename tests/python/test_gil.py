@@ -1,0 +1,87 @@
+"""The GIL is released while the library plans, simulates and runs."""
+import sys
+import threading
+import time
+
+import pytest
+
+import sbmpc
+from conftest import LOOP_2D, TABLE_4_3
+
+
+def long_planner():
+    """A plan that searches for a while: a wall across the whole space, the goal behind it."""
+    model = sbmpc.Kinematic2D()
+    world = sbmpc.World(2)
+    world.add(sbmpc.Box(center=[12.5, 10.0], size=[100.0, 1.0]))
+    settings = model.default_settings()
+    settings.grid_resolution = [0.05, 0.05, 0.0]
+    settings.max_expansions = 10**9
+    settings.time_limit = 0.5
+    problem = sbmpc.default_problem(model, [0.0, 0.0, 0.0], [20.0, 20.0], 0.5)
+    return sbmpc.Planner(model, world, settings), problem
+
+
+def counter_advance_during(call):
+    """How far a second Python thread counts while call() runs in this one.
+
+    The switch interval is made huge, so this thread is never pre-empted: the
+    counter can move between the two reads only if call() releases the GIL
+    (the counting thread releases it at every step with sleep(0)).
+    """
+    count = [0]
+    stop = threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(0)
+
+    old = sys.getswitchinterval()
+    t = threading.Thread(target=counter)
+    t.start()
+    try:
+        while count[0] < 100:  # the counter runs
+            time.sleep(0.001)
+        sys.setswitchinterval(1000.0)
+        before = count[0]
+        out = call()
+        after = count[0]
+    finally:
+        sys.setswitchinterval(old)
+        stop.set()
+        t.join()
+    return after - before, out
+
+
+def test_planning_releases_the_gil():
+    planner, problem = long_planner()
+    advance, r = counter_advance_during(lambda: planner.plan(problem))
+    assert r.status in ("no_path", "limit_reached") and r.expansions > 1000
+    assert advance > 100, f"the other thread counted {advance} times during a {r.planning_time_s:.3f} s plan"
+
+
+def test_plan_and_run_of_files_release_the_gil():
+    advance, r = counter_advance_during(lambda: sbmpc.plan(TABLE_4_3 / "000.json"))
+    assert r.status == "success" and advance > 0
+    advance, run = counter_advance_during(lambda: sbmpc.run(LOOP_2D / "000.json"))
+    assert run.status == "goal_reached" and advance > 0
+
+
+def test_two_planners_in_two_threads_give_the_single_thread_plans():
+    files = [TABLE_4_3 / f"{i:03d}.json" for i in range(8)]
+    serial = [sbmpc.plan(f) for f in files]
+    results = [None] * len(files)
+
+    def work(k):
+        for i in range(k, len(files), 2):
+            results[i] = sbmpc.plan(files[i])
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in (0, 1)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(serial, results):
+        assert (a.cost, a.expansions) == (b.cost, b.expansions)
+        assert (a.trajectory == b.trajectory).all()

@@ -121,7 +121,9 @@ void bind_models(py::module_& m) {
       .def("beta", &D::Params::beta, "beta = u0^2 / n0^2 of eq. 2.27.");
   dec.def(py::init<>(), "The model with the default coefficients.")
       .def(py::init<const D::Params&>(), py::arg("params"), "The model with the given coefficients.")
-      .def_property_readonly("params", &D::params, "The model's coefficients (a copy).");
+      .def_property_readonly(
+          "params", [](const D& d) { return d.params(); },
+          "A copy of the model's coefficients (make a new model to change them).");
   bind_common<D>(dec);
   bind_nps_common<D>(dec);
 

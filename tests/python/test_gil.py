@@ -62,8 +62,13 @@ def test_planning_releases_the_gil():
 
 
 def test_plan_and_run_of_files_release_the_gil():
-    advance, r = counter_advance_during(lambda: sbmpc.plan(TABLE_4_3 / "000.json"))
-    assert r.status == "success" and advance > 0
+    wall = {"format": "sbmpc-scenario/1", "model": "kinematic2d", "start": {"state": [0, 0, 0]},
+            "goal": {"position": [20, 20], "radius": 0.5},
+            "obstacles": [{"type": "box", "center": [12.5, 10], "size": [100, 1]}],
+            "planner": {"grid_resolution": 0.05, "max_expansions": 10**9, "time_limit": 0.5}}
+    scenario = sbmpc.load_scenario(wall)  # parsed outside: only planning is measured
+    advance, r = counter_advance_during(lambda: sbmpc.plan(scenario))
+    assert r.status in ("no_path", "limit_reached") and r.expansions > 1000 and advance > 100
     advance, run = counter_advance_during(lambda: sbmpc.run(LOOP_2D / "000.json"))
     assert run.status == "goal_reached" and advance > 0
 

@@ -146,9 +146,8 @@ def test_settings_and_problem_fields():
         s.integrator = "leapfrog"
     model = sbmpc.Kinematic2D()
     w = sbmpc.World(2)
-    planner = sbmpc.Planner(model, w, sbmpc.Settings(grid_resolution=[0.1, 0.1]))
     with pytest.raises(ValueError, match=r"^settings\.grid_resolution: expected 3 numbers, got 2"):
-        planner.plan(sbmpc.default_problem(model, [0, 0, 0], [5, 5]))
+        sbmpc.Planner(model, w, sbmpc.Settings(grid_resolution=[0.1, 0.1]))
     planner = sbmpc.Planner(model, w)
     with pytest.raises(ValueError, match=r"^problem\.start: expected 3 numbers, got 2"):
         planner.plan(sbmpc.Problem(start=[0, 0], goal_position=[1, 1]))
@@ -191,10 +190,14 @@ def test_world_change_and_replan_avoid_a_new_obstacle():
     assert planner.on_obstacles_added(world.bounds(oid)) > 0
     third = planner.replan()
     assert third.status == "success" and min_distance_to(third.trajectory[:, :2], centre) > radius
-    # Removing it and repairing gives back the first plan's cost.
+    # Removing it again and repairing keeps a valid graph and a collision-free plan (states are
+    # path-dependent, so the repaired plan need not be the first one).
     world.remove(oid)
     planner.on_world_changed((centre - radius, centre + radius))
-    assert planner.replan().cost == pytest.approx(first.cost, abs=1e-9)
+    fourth = planner.replan()
+    assert fourth.status == "success" and planner.check_invariants() == ""
+    xy = fourth.trajectory[:, :2]
+    assert all(world.segment_free(a, b) for a, b in zip(xy[:-1], xy[1:]))
 
 
 def test_planner_keeps_its_world_alive():
@@ -202,12 +205,14 @@ def test_planner_keeps_its_world_alive():
     planner = sbmpc.Planner(model, sbmpc.World(2))   # no other reference to the world
     import gc
     gc.collect()
-    assert planner.plan(sbmpc.default_problem(model, [0, 0, 0], [5, 0])).status == "success"
-    assert planner.world.dimension == 2
+    problem = sbmpc.default_problem(model, [0, 0, 0], [12, 0])
+    straight = planner.plan(problem)
+    assert straight.status == "success" and planner.world.dimension == 2
     w2 = sbmpc.World(2)
-    w2.add(sbmpc.Box([2.5, 0], [1, 10]))  # a wall across the straight line
+    w2.add(sbmpc.Box([6, 0], [1, 4]))  # a wall across the straight line
+    assert not all(w2.point_free(p) for p in straight.trajectory[:, :2])
     planner.bind(w2)
-    r = planner.plan(sbmpc.default_problem(model, [0, 0, 0], [5, 0]))
+    r = planner.plan(problem)
     assert r.status == "success" and all(w2.point_free(p) for p in r.trajectory[:, :2])
 
 
@@ -219,7 +224,9 @@ def test_controller_step():
     model = sbmpc.Kinematic2D()
     problem = problem_of(model, s)
     known = [sbmpc.KnownObstacle(i, sbmpc.Sphere(o["center"], o["radius"])) for i, o in enumerate(s["obstacles"])]
-    ctl = sbmpc.Controller(model, problem, model.default_settings(), vehicle_radius=0.0)
+    options = sbmpc.ControllerOptions()
+    options.reroot_tolerance = 1e-9  # numpy's Euler below may differ from the library's in the last bit
+    ctl = sbmpc.Controller(model, problem, model.default_settings(), vehicle_radius=0.0, options=options)
     lo, hi = problem.input_bounds
     x = np.array(s["start"]["state"])
     modes = []

@@ -20,7 +20,7 @@ ends = collections.Counter(r.status for r in runs)
 docs = [r.to_dict() for r in runs]
 print(f"{ends['goal_reached']}/{len(runs)} goal_reached {dict(ends)}; mean path "
       f"{statistics.mean(d['path_length'] for d in docs):.2f} m, least clearance "
-      f"{min(d['min_clearance'] for d in docs):.3f} m, {sum(len(d['replans']) for d in docs)} controller steps")
+      f"{min(d['min_clearance'] for d in docs):.3g} m, {sum(len(d['replans']) for d in docs)} controller steps")
 
 scenario, run = json.loads(files[0].read_text()), runs[0]
 fig, ax = plt.subplots(figsize=(6, 6))

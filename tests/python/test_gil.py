@@ -6,7 +6,7 @@ import time
 import pytest
 
 import sbmpc
-from conftest import LOOP_2D, TABLE_4_3
+from conftest import TABLE_4_3
 
 
 def long_planner():
@@ -69,8 +69,11 @@ def test_plan_and_run_of_files_release_the_gil():
     scenario = sbmpc.load_scenario(wall)  # parsed outside: only planning is measured
     advance, r = counter_advance_during(lambda: sbmpc.plan(scenario))
     assert r.status in ("no_path", "limit_reached") and r.expansions > 1000 and advance > 100
-    advance, run = counter_advance_during(lambda: sbmpc.run(LOOP_2D / "000.json"))
-    assert run.status == "goal_reached" and advance > 0
+    # A closed loop that keeps searching: 5 steps of 0.1 s budget each, then timeout.
+    wall["loop"] = {"max_time": 5, "replan_budget": 0.1, "replan_expansions": 10**9}
+    scenario = sbmpc.load_scenario(wall)
+    advance, run = counter_advance_during(lambda: sbmpc.run(scenario))
+    assert run.status == "timeout" and len(run.to_dict()["replans"]) == 5 and advance > 100
 
 
 def test_two_planners_in_two_threads_give_the_single_thread_plans():

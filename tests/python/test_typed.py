@@ -251,3 +251,15 @@ def test_controller_step():
     o.replan_budget = 0.1
     o.input_change = [0.5, 0.1]
     assert sbmpc.Controller(model, problem, options=o).options.input_change == [0.5, 0.1]
+
+
+def test_readme_python_example_runs(monkeypatch):
+    """The usage example of the README's "Python" section runs as written (from the source root)."""
+    root = TABLE_4_3.parents[3]
+    text = (root / "README.md").read_text()
+    block = text.split("## Python\n", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(root)
+    env = {}
+    exec(compile(block, "README.md", "exec"), env)
+    assert env["r"].status == "success" and env["plan"].status == "success"
+    assert env["command"].mode == "fresh" and not env["command"].stuck

@@ -35,6 +35,13 @@ def timed(f):
     return time.perf_counter() - t0, out
 
 
+def timed_cpu(f):
+    """(wall, process CPU time) of f()."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    f()
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
 def python_model_ratio(repeat):
     s = json.loads((DATA / "000.json").read_text())
     world = sbmpc.World(2)
@@ -76,11 +83,16 @@ def thread_speedup(repeat):
 
     one, two = [], []
     for _ in range(repeat):
-        one.append(timed(lambda: plan_all(scenarios))[0])
-        two.append(timed(two_threads)[0])
-    t1, t2 = statistics.median(one), statistics.median(two)
-    print(f"{len(files)} Table 4.3 plans: one thread {1e3 * t1:.0f} ms, two threads {1e3 * t2:.0f} ms -> "
-          f"speedup {t1 / t2:.2f} (cores available: {os.cpu_count()})")
+        one.append(timed_cpu(lambda: plan_all(scenarios)))
+        two.append(timed_cpu(two_threads))
+    t1, t2 = statistics.median(w for w, _ in one), statistics.median(w for w, _ in two)
+    # Cores the process actually got (CPU time / wall time): on a machine busy with other
+    # work the two threads cannot get more than the share left over, whatever the GIL does.
+    c1 = statistics.median(c / w for w, c in one)
+    c2 = statistics.median(c / w for w, c in two)
+    print(f"{len(files)} Table 4.3 plans: one thread {1e3 * t1:.0f} ms ({c1:.2f} cores used), two threads "
+          f"{1e3 * t2:.0f} ms ({c2:.2f} cores used) -> speedup {t1 / t2:.2f} (cpu_count {os.cpu_count()}, "
+          f"load average {os.getloadavg()[0]:.1f})")
 
 
 def main():

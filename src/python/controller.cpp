@@ -152,7 +152,7 @@ void bind_controller(py::module_& m) {
                        double time) { return AnyKnownObstacle{id, shape, velocity.value_or(Eigen::VectorXd()), time}; }),
            py::arg("id"), py::arg("shape"), py::arg("velocity") = py::none(), py::arg("time") = 0.0,
            "velocity: position_dim numbers (None: fixed).")
-      .def_readwrite("id", &AnyKnownObstacle::id, "Stable id.")
+      .def_readwrite("id", &AnyKnownObstacle::id, "The caller's stable id of the obstacle.")
       .def_readwrite("shape", &AnyKnownObstacle::shape, "The obstacle at time `time`.")
       .def_readwrite("velocity", &AnyKnownObstacle::velocity, "Velocity (empty: fixed).")
       .def_readwrite("time", &AnyKnownObstacle::time, "Time at which `shape` gives the pose [s].");

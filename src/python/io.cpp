@@ -95,7 +95,7 @@ void bind_io(py::module_& m) {
       .def_property_readonly("model", [](const PyScenario& s) { return std::string(s.scenario.model()); },
                              "The `model` name.")
       .def_property_readonly("position_dim", [](const PyScenario& s) { return s.scenario.position_dim(); },
-                             "2 or 3.")
+                             "The model's number of position coordinates (2 or 3).")
       .def_property_readonly("input_dim", [](const PyScenario& s) { return input_dim(s.scenario); },
                              "The model's number of inputs.")
       .def_readonly("warnings", &PyScenario::warnings, "Unknown-field warnings of the parse (strict=False).")

@@ -13,14 +13,15 @@ namespace {
 /// What every model class offers (the DynamicsModel concept and its optional members).
 template <DynamicsModel M, class Cls>
 void bind_common(Cls& c) {
-  c.def_property_readonly_static("state_dim", [](const py::object&) { return M::state_dim; },
-                                 "Number of state coordinates.");
-  c.def_property_readonly_static("input_dim", [](const py::object&) { return M::input_dim; },
-                                 "Number of input coordinates.");
-  c.def_property_readonly_static("position_dim", [](const py::object&) { return M::position_dim; },
-                                 "Number of position coordinates (2 or 3).");
-  c.def_property_readonly_static("name", [](const py::object&) { return std::string(M::name); },
-                                 "The model's name in scenario files (`model`).");
+  // Class constants (also on instances): plain ints and the name, described in the class docstring.
+  c.attr("state_dim") = M::state_dim;
+  c.attr("input_dim") = M::input_dim;
+  c.attr("position_dim") = M::position_dim;
+  c.attr("name") = std::string(M::name);
+  c.attr("__doc__") = std::string(py::str(c.attr("__doc__"))) + " Class constants: state_dim = " +
+                      std::to_string(M::state_dim) + ", input_dim = " + std::to_string(M::input_dim) +
+                      ", position_dim = " + std::to_string(M::position_dim) + ", name = '" + std::string(M::name) +
+                      "' (the scenario format's `model`).";
   c.def(
       "derivative",
       [](const M& m, const Eigen::VectorXd& x, const Eigen::VectorXd& u) {

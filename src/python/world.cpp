@@ -108,7 +108,7 @@ void bind_world(py::module_& m) {
             return DynBounds{Eigen::VectorXd(b.min()), Eigen::VectorXd(b.max())};
           },
           py::arg("id"), "Axis-aligned bounds (min, max) of obstacle `id` grown by the vehicle radius (3 numbers each).")
-      .def_property_readonly("dimension", &World::dimension, "2 or 3.")
+      .def_property_readonly("dimension", &World::dimension, "The world's dimension: 2 (planar) or 3.")
       .def_property_readonly("vehicle_radius", &World::vehicle_radius, "The vehicle sphere's radius [m].")
       .def(
           "point_free",

@@ -182,4 +182,10 @@ def test_docstrings():
         obj = getattr(sbmpc, name)
         if callable(obj):
             assert obj.__doc__ and len(obj.__doc__.strip()) > 20, name
+        if isinstance(obj, type):  # every public method and property of the classes
+            for key, member in vars(obj).items():
+                if not key.startswith("_") and (callable(member) or isinstance(member, property)):
+                    assert member.__doc__ and len(member.__doc__.strip()) > 10, f"{name}.{key}"
     assert "sbmpc-result/1" in sbmpc.plan.__doc__ and "ScenarioError" in sbmpc.plan.__doc__
+    assert "state_dim = 3" in sbmpc.Kinematic2D.__doc__ and sbmpc.Kinematic2D.state_dim == 3
+    assert sbmpc.NpsAuv2Full().input_dim == 5 and sbmpc.Kinematic3D.name == "kinematic3d"

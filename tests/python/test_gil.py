@@ -93,3 +93,38 @@ def test_two_planners_in_two_threads_give_the_single_thread_plans():
     for a, b in zip(serial, results):
         assert (a.cost, a.expansions) == (b.cost, b.expansions)
         assert (a.trajectory == b.trajectory).all()
+
+
+def test_controller_step_releases_the_gil():
+    model = sbmpc.Kinematic2D()
+    problem = sbmpc.default_problem(model, [0.0, 0.0, 0.0], [20.0, 20.0], 0.5)
+    options = sbmpc.ControllerOptions()
+    options.replan_budget = 0.4
+    options.replan_expansions = 10**9
+    options.retry_branching = 0
+    settings = model.default_settings()
+    settings.grid_resolution = [0.05, 0.05, 0.0]
+    ctl = sbmpc.Controller(model, problem, settings, options=options)
+    wall = [sbmpc.KnownObstacle(0, sbmpc.Box(center=[12.5, 10.0], size=[100.0, 1.0]))]
+    advance, c = counter_advance_during(lambda: ctl.step(problem.start, 0.0, wall))
+    assert c.planned and c.status in ("no_path", "limit_reached") and advance > 100
+
+
+def test_python_model_planning_in_a_thread_beside_a_cpp_plan():
+    """A PythonModel plan (taking the GIL at every derivative) and C++ plans run side by side."""
+    import math
+    model = sbmpc.Kinematic2D()
+    py = sbmpc.PythonModel(3, 2, 2, derivative=lambda x, u: (u[0] * math.cos(x[2]), u[0] * math.sin(x[2]), u[1]),
+                           state_bounds=model.default_state_bounds(), input_bounds=model.default_input_bounds())
+    problem = sbmpc.default_problem(model, [0.0, 0.0, 0.0], [15.0, 10.0], 0.5)
+    world = sbmpc.World(2)
+    world.add(sbmpc.Sphere([7.0, 5.0], 2.0))
+    expected = sbmpc.Planner(model, world).plan(problem)
+    out = {}
+    t = threading.Thread(target=lambda: out.setdefault("py", sbmpc.Planner(py, world).plan(problem)))
+    t.start()
+    cpp = [sbmpc.Planner(model, world).plan(problem) for _ in range(5)]
+    t.join()
+    for r in cpp + [out["py"]]:
+        assert r.status == "success" and r.cost == expected.cost
+        assert (r.trajectory == expected.trajectory).all()

@@ -100,14 +100,27 @@ class TypedPlanner final : public AnyPlanner {
   }
   void bind(py::object world, const std::optional<AnySettings>& settings) override {
     const World* w = &world.cast<const World&>();
-    const Settings<M::state_dim> s = settings ? settings->typed<M::state_dim>() : planner_.settings();
-    std::lock_guard lock(mutex_);
-    planner_.bind(model_, *w, s);  // throws before changing anything on invalid settings
-    world_obj_ = std::move(world);
-    world_ = w;
+    const std::optional<Settings<M::state_dim>> given =
+        settings ? std::optional(settings->typed<M::state_dim>()) : std::nullopt;
+    {
+      // The GIL is released before waiting for a plan in another thread (which may need it).
+      py::gil_scoped_release release;
+      std::lock_guard lock(mutex_);
+      planner_.bind(model_, *w, given ? *given : planner_.settings());  // throws before changing anything
+      world_ = w;
+    }
+    world_obj_ = std::move(world);  // under the GIL: keeps the new world alive, releases the old one
   }
-  [[nodiscard]] AnySettings settings() const override { return AnySettings(planner_.settings()); }
-  [[nodiscard]] std::size_t node_count() const override { return planner_.node_count(); }
+  [[nodiscard]] AnySettings settings() const override {
+    py::gil_scoped_release release;
+    std::lock_guard lock(mutex_);
+    return AnySettings(planner_.settings());
+  }
+  [[nodiscard]] std::size_t node_count() const override {
+    py::gil_scoped_release release;
+    std::lock_guard lock(mutex_);
+    return planner_.node_count();
+  }
   [[nodiscard]] std::string check_invariants() const override {
     py::gil_scoped_release release;
     std::lock_guard lock(mutex_);

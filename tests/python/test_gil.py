@@ -128,3 +128,37 @@ def test_python_model_planning_in_a_thread_beside_a_cpp_plan():
     for r in cpp + [out["py"]]:
         assert r.status == "success" and r.cost == expected.cost
         assert (r.trajectory == expected.trajectory).all()
+
+
+def test_planner_queries_during_a_python_model_plan_do_not_deadlock():
+    """planner.settings / node_count / bind wait for a plan in another thread without holding the
+    GIL, which that plan's Python model needs at every step (else: deadlock; the watchdog exits)."""
+    import faulthandler
+    import math
+    model = sbmpc.Kinematic2D()
+    started = threading.Event()
+
+    def f(x, u):
+        started.set()
+        return (u[0] * math.cos(x[2]), u[0] * math.sin(x[2]), u[1])
+
+    py = sbmpc.PythonModel(3, 2, 2, derivative=f, state_bounds=model.default_state_bounds(),
+                           input_bounds=model.default_input_bounds())
+    world = sbmpc.World(2)
+    world.add(sbmpc.Sphere([7.0, 5.0], 2.0))
+    planner = sbmpc.Planner(py, world)
+    problem = sbmpc.default_problem(py, [0.0, 0.0, 0.0], [15.0, 10.0], 0.5)
+    out = {}
+    faulthandler.dump_traceback_later(120, exit=True)
+    try:
+        t = threading.Thread(target=lambda: out.setdefault("r", planner.plan(problem)))
+        t.start()
+        started.wait()
+        nodes = planner.node_count()   # waits for the plan to finish
+        settings = planner.settings
+        planner.bind(sbmpc.World(2))
+        t.join()
+    finally:
+        faulthandler.cancel_dump_traceback_later()
+    assert out["r"].status == "success" and nodes == out["r"].nodes and settings.branching == 10
+    assert planner.node_count() == 0  # bind discarded the graph

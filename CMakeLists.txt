@@ -92,7 +92,8 @@ install(TARGETS sbmpc EXPORT sbmpcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/sbmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# include/sbmpc/python is the extension module's own (it needs pybind11): not part of the C++ package.
+install(DIRECTORY include/sbmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN python EXCLUDE)
 set(SBMPC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sbmpc)
 install(EXPORT sbmpcCoreTargets NAMESPACE sbmpc:: DESTINATION ${SBMPC_CMAKE_DIR})
 install(EXPORT sbmpcTargets NAMESPACE sbmpc:: DESTINATION ${SBMPC_CMAKE_DIR})

@@ -3,8 +3,6 @@ import sys
 import threading
 import time
 
-import pytest
-
 import sbmpc
 from conftest import TABLE_4_3
 

@@ -2,7 +2,8 @@
 
 1. PythonModel against the same model in C++: Kinematic2D's eq. 4.1 written in
    Python, planning the Table 4.3 base scenario (table-4.3/000.json) with both
-   through sbmpc.Planner; the plans must be identical. Median of --repeat runs.
+   through sbmpc.Planner; the plans must be identical. Median of --repeat runs
+   of the thread's CPU time.
 2. GIL release: the 100 Table 4.3 scenarios planned by sbmpc.plan in one
    thread, then split over two threads; speedup = one-thread time / two-thread
    time, median of --repeat rounds.
@@ -55,13 +56,17 @@ def python_model_ratio(repeat):
     for name, model in (("C++ Kinematic2D", cpp), ("PythonModel", py)):
         planner = sbmpc.Planner(model, world)
         p = sbmpc.default_problem(model, s["start"]["state"], s["goal"]["position"], s["goal"]["radius"])
-        runs = [timed(lambda: planner.plan(p)) for _ in range(repeat)]
+        runs = []
+        for _ in range(repeat):  # CPU time of this (single) thread: less sensitive to other load than wall time
+            c0 = time.thread_time()
+            r = planner.plan(p)
+            runs.append((time.thread_time() - c0, r))
         times[name] = statistics.median(t for t, _ in runs)
         plans[name] = runs[-1][1]
     a, b = plans.values()
     identical = a.cost == b.cost and a.expansions == b.expansions and np.array_equal(a.trajectory, b.trajectory)
     ratio = times["PythonModel"] / times["C++ Kinematic2D"]
-    print(f"table-4.3/000 ({a.expansions} expansions): C++ {1e3 * times['C++ Kinematic2D']:.2f} ms, "
+    print(f"table-4.3/000 ({a.expansions} expansions), CPU time: C++ {1e3 * times['C++ Kinematic2D']:.2f} ms, "
           f"PythonModel {1e3 * times['PythonModel']:.1f} ms -> {ratio:.0f}x slower; plans identical: {identical}")
     return identical
 

@@ -51,8 +51,43 @@ add_library(sbmpc
   src/io/result.cpp
   src/io/run.cpp
   src/io/closed_loop.cpp
+  src/io/view.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/view_assets.cpp
 )
 add_library(sbmpc::sbmpc ALIAS sbmpc)
+# The viewer page (`sbmpc view`, sbmpc/io/view.hpp) is one self-contained HTML file: three.js and
+# its OrbitControls (Debian's libjs-three, r111) and the project's viewer script are embedded into
+# the library at build time (cmake/embed_text.cmake), never read or downloaded when a view is made.
+find_file(SBMPC_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+find_file(SBMPC_ORBIT_CONTROLS_JS OrbitControls.js PATHS /usr/share/javascript/three/examples/js/controls
+          NO_DEFAULT_PATH)
+if(NOT SBMPC_THREE_JS OR NOT SBMPC_ORBIT_CONTROLS_JS)
+  message(FATAL_ERROR "three.js not found (/usr/share/javascript/three/three.min.js and "
+                      "examples/js/controls/OrbitControls.js): install the Debian package libjs-three "
+                      "(cmake/install-deps.sh), or set SBMPC_THREE_JS and SBMPC_ORBIT_CONTROLS_JS")
+endif()
+set(SBMPC_VIEW_ASSETS three ${SBMPC_THREE_JS} orbit_controls ${SBMPC_ORBIT_CONTROLS_JS}
+    viewer_js ${CMAKE_CURRENT_SOURCE_DIR}/src/io/view/viewer.js
+    viewer_css ${CMAKE_CURRENT_SOURCE_DIR}/src/io/view/viewer.css)
+set(names "")
+set(files "")
+foreach(item IN LISTS SBMPC_VIEW_ASSETS)
+  if(item MATCHES "/")
+    list(APPEND files ${item})
+  else()
+    list(APPEND names ${item})
+  endif()
+endforeach()
+string(REPLACE ";" "|" names_arg "${names}")
+string(REPLACE ";" "|" files_arg "${files}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/view_assets.cpp
+  COMMAND ${CMAKE_COMMAND} "-DNAMES=${names_arg}" "-DFILES=${files_arg}"
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/view_assets.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding three.js and the viewer script (sbmpc view)"
+  VERBATIM)
 target_compile_features(sbmpc PUBLIC cxx_std_20)
 set_target_properties(sbmpc PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
                       EXPORT_NAME sbmpc VERSION ${PROJECT_VERSION})

@@ -4,7 +4,10 @@
 set -euo pipefail
 packages=(build-essential clang cmake libeigen3-dev libfcl-dev libccd-dev nlohmann-json3-dev libcli11-dev
           catch2 libbenchmark-dev python3-matplotlib
+          libjs-three chromium python3-pil
           libnlopt-cxx-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)
+# libjs-three: three.js embedded into `sbmpc view` pages; chromium (headless) and python3-pil: the
+# viewer's browser test (label `browser`).
 # NLopt, OMPL and the boost libraries OMPL's CMake config links: the section 4.1 baselines in benchmarks/
 missing=()
 for p in "${packages[@]}"; do

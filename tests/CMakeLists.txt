@@ -325,3 +325,8 @@ if(CMAKE_CXX_FLAGS MATCHES "sanitize")
 else()
   target_compile_definitions(test_random_verify PRIVATE SBMPC_RANDOM_DEFAULT_COUNT=800)
 endif()
+
+# The viewer (`sbmpc view`, sbmpc/io/view.hpp): the scene document in the page against the
+# files read independently, overlay rejections, atomic writes. Runs in every build (no browser).
+sbmpc_add_test(test_view test_view.cpp)
+target_link_libraries(test_view PRIVATE nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 //   sbmpc batch FILES... --out DIR [--jobs N]
 //   sbmpc simulate SCENARIO.json --controls FILE.json [-o OUT.json]
 //   sbmpc run SCENARIO.json [-o RUN.json]
+//   sbmpc view SCENARIO.json [RESULT_OR_RUN.json ...] -o VIEW.html
 //
 // Exit status: 0 success (plan: status success; simulate: it ran; batch: every
 // scenario planned with status success), 1 planned without success (no_path /
@@ -35,6 +36,7 @@
 #include <type_traits>
 #include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
+#include <sbmpc/io/view.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -191,6 +193,40 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool quiet
   }
   if (!quiet) std::cerr << "sbmpc: run " << scenario_path << ": " << sbmpc::control::to_string(run.status) << '\n';
   return run.status == sbmpc::control::RunStatus::goal_reached ? exit_success : exit_not_success;
+}
+
+// ---------------------------------------------------------------------------
+// view (one self-contained HTML page: the scenario and its results / runs in 3-D)
+// ---------------------------------------------------------------------------
+int cmd_view(const std::string& scenario_path, const std::vector<std::string>& overlay_paths, const std::string& out,
+             bool quiet) {
+  std::optional<io::Scenario> scenario;
+  try {
+    scenario.emplace(load_scenario_warn(scenario_path));
+  } catch (const io::ScenarioError& e) {
+    print_error(scenario_path, e.what());
+    return exit_bad_input;
+  }
+  std::vector<io::ViewOverlay> overlays;
+  std::string html;
+  try {  // each overlay's errors read "<its path>: <field>: <reason>"
+    for (const auto& p : overlay_paths) overlays.push_back(io::read_overlay(p));
+    html = io::view_html(*scenario, overlays);
+  } catch (const io::ScenarioError& e) {
+    std::cerr << "sbmpc: " << e.what() << '\n';
+    return exit_bad_input;
+  }
+  try {
+    if (out == "-") std::cout << html << std::flush;
+    else io::write_view(*scenario, overlays, out);
+  } catch (const std::exception& e) {
+    print_error("-o", e.what());
+    return exit_bad_input;
+  }
+  if (!quiet && out != "-")
+    std::cerr << "sbmpc: view " << scenario_path << " with " << overlays.size() << " overlay"
+              << (overlays.size() == 1 ? "" : "s") << " -> " << out << '\n';
+  return exit_success;
 }
 
 // ---------------------------------------------------------------------------
@@ -526,6 +562,14 @@ int run(int argc, char** argv) {
   run_cmd->add_option("scenario", run_scenario_path, "Scenario file with loop.max_time (sbmpc-scenario/1)")->required();
   run_cmd->add_option("-o,--output", run_out, "Run file, sbmpc-run/1 (default: JSON on stdout)");
 
+  std::string view_scenario_path, view_out;
+  std::vector<std::string> view_overlays;
+  CLI::App* view = app.add_subcommand(
+      "view", "Write an interactive 3-D view (one self-contained HTML file) of a scenario and its results or runs");
+  view->add_option("scenario", view_scenario_path, "Scenario file (sbmpc-scenario/1)")->required();
+  view->add_option("overlays", view_overlays, "Result (sbmpc-result/1) or run (sbmpc-run/1) files of this scenario");
+  view->add_option("-o,--output", view_out, "HTML file to write (- for stdout)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -537,6 +581,7 @@ int run(int argc, char** argv) {
   if (batch->parsed()) return cmd_batch(batch_files, batch_out, batch_jobs, quiet);
   if (sim->parsed()) return cmd_simulate(sim_scenario_path, sim_controls, sim_out, quiet);
   if (run_cmd->parsed()) return cmd_run(run_scenario_path, run_out, quiet);
+  if (view->parsed()) return cmd_view(view_scenario_path, view_overlays, view_out, quiet);
   return exit_bad_input;  // unreachable: require_subcommand(1)
 }
 

@@ -133,6 +133,33 @@ if(TARGET sbmpc_cli)
                  JSON_FILE ${SBMPC_CLI_WORK}/run-timeout/r.json CHECKS "format=sbmpc-run/1|status=timeout")
   sbmpc_cli_test(run-stdout EXIT 0 ARGS "run|${SBMPC_CLI_DATA}/scenarios/loop-2d/001.json" STDERR "goal_reached")
 
+  # The viewer: `sbmpc view SCENARIO [RESULT_OR_RUN ...] -o VIEW.html` (exit 0 / 2, no partial file).
+  sbmpc_cli_test(view-no-output EXIT 2 ARGS "view|${SBMPC_CLI_DATA}/cli/open_water.json" STDERR "--output is required")
+  sbmpc_cli_test(view-missing-scenario EXIT 2 ARGS "view|${SBMPC_CLI_WORK}/no-such-file.json|-o|${SBMPC_CLI_WORK}/v.html"
+                 STDERR "cannot open file")
+  sbmpc_cli_test(view-malformed-scenario EXIT 2
+                 ARGS "view|${SBMPC_CLI_DATA}/malformed/negative_radius.json|-o|${SBMPC_CLI_WORK}/v.html"
+                 STDERR "negative_radius.json: obstacles[0].radius: must be >= 0")
+  add_test(NAME cli:view-overlays
+           COMMAND ${CMAKE_COMMAND} -DSBMPC=$<TARGET_FILE:sbmpc_cli> -DDATA=${SBMPC_CLI_DATA}
+                   -DWORK_DIR=${SBMPC_CLI_WORK}/view-overlays -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_cli.cmake)
+  # The page in a browser (headless Chromium, SwiftShader WebGL): no JavaScript error, the scene and
+  # the first path drawn (tests/browser/view_browser.py); skipped (77) without Chromium. Label
+  # `browser`: the Release and dev presets run it, asan and clang skip it (CI time).
+  find_program(SBMPC_BROWSER_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(SBMPC_BROWSER_PYTHON3)
+    add_test(NAME browser:view-sec-4.2.4
+             COMMAND ${SBMPC_BROWSER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_browser.py
+                     --sbmpc $<TARGET_FILE:sbmpc_cli> --mode plan --scenario ${SBMPC_CLI_DATA}/scenarios/sec-4.2.4/000.json
+                     --work ${SBMPC_CLI_WORK}/browser-sec-4.2.4)
+    add_test(NAME browser:view-loop-2d
+             COMMAND ${SBMPC_BROWSER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_browser.py
+                     --sbmpc $<TARGET_FILE:sbmpc_cli> --mode run --scenario ${SBMPC_CLI_DATA}/scenarios/loop-2d/000.json
+                     --time 8 --work ${SBMPC_CLI_WORK}/browser-loop-2d)
+    set_tests_properties(browser:view-sec-4.2.4 browser:view-loop-2d
+                         PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 180)
+  endif()
+
   # Bad command lines and missing files: exit 2.
   sbmpc_cli_test(args-none EXIT 2 ARGS "")
   sbmpc_cli_test(args-unknown-subcommand EXIT 2 ARGS "frobnicate")

@@ -135,6 +135,12 @@ def main():
     if status != "ready" or errors:
         sys.exit(f"FAIL: the page is not ready: status {status!r}, errors {errors!r}")
 
+    try:
+        t = float(attrs.get("data-view-time", "nan"))
+    except ValueError:
+        t = float("nan")
+    if not t >= 0.0:
+        sys.exit(f"FAIL: the page's time is {attrs.get('data-view-time')!r}")
     legend = re.findall(r'class="overlay" data-color="(#[0-9a-fA-F]{6})"', dom)
     if not legend:
         sys.exit("FAIL: no legend entry in the panel")

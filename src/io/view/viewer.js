@@ -123,7 +123,7 @@
         Math.max(bsz.x, 1e-9), Math.max(bsz.y, 1e-9), Math.max(bsz.z, 1e-9))),
         new THREE.LineBasicMaterial({ color: BOUNDS }));
       edges.position.copy(bmid);
-      floorZ = bmin[2];
+      floorZ = bmin[2] - 1e-3 * L;  // just under the lowest state (no z-fighting with flat terrain)
     }
     world.add(edges);
     label('x ' + fmt(bmax[0]), new THREE.Vector3(bmax[0], bmin[1], floorZ), '#5a6573', 0.034);
@@ -238,6 +238,12 @@
     new THREE.MeshBasicMaterial({ color: GOAL }));
   goalRing.position.copy(goal.position);
   world.add(goalRing);
+  if (dim === 3) {  // plumb lines from start and goal down to the floor: where they are in x-y
+    var plumb = new THREE.BufferGeometry().setFromPoints([
+      start.position, new THREE.Vector3(start.position.x, start.position.y, floorZ),
+      goal.position, new THREE.Vector3(goal.position.x, goal.position.y, floorZ)]);
+    world.add(new THREE.LineSegments(plumb, new THREE.LineBasicMaterial({ color: 0x7a8594 })));
+  }
 
   // ---------------------------------------------------------------- paths, markers, horizons
   function PolylineCurve(points) {
@@ -266,7 +272,20 @@
     var curve = new PolylineCurve(uniq);
     curve.arcLengthDivisions = Math.min(20000, Math.max(200, 4 * uniq.length));
     var segs = Math.min(4000, Math.max(64, 3 * uniq.length));
-    return new THREE.Mesh(new THREE.TubeBufferGeometry(curve, segs, radius, 8, false), material);
+    var mesh = new THREE.Mesh(new THREE.TubeBufferGeometry(curve, segs, radius, 8, false), material);
+    mesh.userData = { segments: segs, radial: 8 };  // TubeBufferGeometry: 6 * radial indices per segment
+    return mesh;
+  }
+  /// Arc length along the polyline `pts` at time t (times `ts`).
+  function lengthAt(pts, ts, t) {
+    var s = 0;
+    for (var i = 1; i < pts.length; ++i) {
+      var d = pts[i].distanceTo(pts[i - 1]);
+      if (ts[i] <= t) { s += d; continue; }
+      if (ts[i] > ts[i - 1] && t > ts[i - 1]) s += d * (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+      break;
+    }
+    return s;
   }
   var tubeR = 0.0045 * L;
   var tEnd = 0;
@@ -274,8 +293,16 @@
   var tracks = scene.overlays.map(function (o, k) {
     var color = PALETTE[k % PALETTE.length];
     var pts = o.position.map(v3);
+    // The path travelled up to the slider's time in the overlay's colour, the rest faded.
     var path = tube(pts, tubeR, new THREE.MeshBasicMaterial({ color: color }));
     world.add(path);
+    var ahead = null, total = 0;
+    if (path.userData.segments) {
+      ahead = new THREE.Mesh(path.geometry.clone(), new THREE.MeshBasicMaterial({ color: color, transparent: true,
+        opacity: 0.2, depthWrite: false }));
+      world.add(ahead);
+      total = lengthAt(pts, o.t, Infinity);
+    }
     // The vehicle: a cone along its body x axis, oriented by the ZYX Euler angles (phi, theta, psi).
     var len = Math.max(4 * scene.vehicle_radius, 0.06 * L);
     var cone = new THREE.ConeBufferGeometry(0.3 * len, len, 20);
@@ -290,11 +317,12 @@
     var horizons = [];
     if (o.kind === 'run') {
       var light = '#' + new THREE.Color(color).lerp(new THREE.Color('#ffffff'), 0.45).getHexString();
-      var hmat = new THREE.MeshBasicMaterial({ color: light, transparent: true, opacity: 0.9 });
+      var hmat = new THREE.MeshBasicMaterial({ color: light, transparent: true, opacity: 0.95, depthTest: dim === 3 });
       o.replans.forEach(function (r) {
         if (!r.horizon.length) return;
-        var h = tube(r.horizon.map(v3), 0.55 * tubeR, hmat);
+        var h = tube(r.horizon.map(v3), 0.7 * tubeR, hmat);
         h.visible = false;
+        h.renderOrder = 4;
         world.add(h);
         horizons.push({ t: r.t, mesh: h });
         tEnd = Math.max(tEnd, r.t);
@@ -302,7 +330,8 @@
       runs.push(o);
     }
     if (o.t.length) tEnd = Math.max(tEnd, o.t[o.t.length - 1]);
-    return { overlay: o, color: color, marker: marker, horizons: horizons, shown: -1 };
+    return { overlay: o, color: color, marker: marker, horizons: horizons, shown: -1, path: path, ahead: ahead,
+      points: pts, total: total };
   });
   // Obstacles move (at their velocity) and hidden ones appear when sensed only in a closed-loop run:
   // a plan sees every obstacle known and fixed at its t = 0 position (docs/scenario-format.md, 7).
@@ -316,6 +345,7 @@
   var tmp = new THREE.Vector3();
   function at(arr, i, j, f) { var a = arr[i], b = arr[j]; return [0, 1, 2].map(function (c) { return a[c] + (b[c] - a[c]) * f; }); }
   function setTime(t) {
+    if (!isFinite(t)) throw new Error('setTime: time ' + t + ' is not a number');
     now = Math.min(Math.max(t, 0), tEnd);
     tracks.forEach(function (tr) {
       var o = tr.overlay, n = o.t.length;
@@ -327,6 +357,12 @@
         tr.marker.position.copy(v3(at(o.position, lo, hi, f)));
         var att = at(o.attitude, lo, hi, f);
         tr.marker.rotation.set(att[0], att[1], att[2], 'ZYX');
+        if (tr.ahead) {
+          var u = tr.total > 0 ? lengthAt(tr.points, o.t, now) / tr.total : 1, d = tr.path.userData;
+          var k = Math.min(d.segments, Math.ceil(u * d.segments - 1e-9));
+          tr.path.geometry.setDrawRange(0, 6 * d.radial * k);
+          tr.ahead.geometry.setDrawRange(6 * d.radial * k, Infinity);
+        }
       }
       var show = -1;
       tr.horizons.forEach(function (h, i) { if (h.t <= now + 1e-9) show = i; });
@@ -367,13 +403,14 @@
       esc(o.status) + '</td></tr>' +
       (o.kind === 'run' ? '<tr><td>plant</td><td>' + esc(o.plant) + '</td></tr>' : '<tr><td>cost</td><td>' + num(o.cost, '', 3) + '</td></tr>') +
       '<tr><td>path length</td><td>' + num(o.path_length, 'm', 3) + '</td></tr>' +
-      '<tr><td>planning time</td><td>' + num(o.planning_time_s * 1000, 'ms', 1) +
+      '<tr><td>planning time</td><td>' + (o.planning_time_s >= 1 ? num(o.planning_time_s, 's', 2) : num(o.planning_time_s * 1000, 'ms', 1)) +
       (o.kind === 'run' ? ' (' + o.replans.length + ' replans)' : '') + '</td></tr></table></div>';
   });
   if (!tracks.length) html += '<div class="overlay">No result or run given: the scenario only.</div>';
   html += '<div class="key"><div><i style="background:#222"></i>start</div>' +
     '<div><i style="background:#2ca02c;opacity:.6"></i>goal region (radius ' + scene.goal.radius + ' m)</div>' +
-    '<div><i style="background:#8a9bb0"></i>obstacle</div>' +
+    (scene.obstacles.some(function (o) { return o.type !== 'heightmap'; }) ? '<div><i style="background:#8a9bb0"></i>obstacle</div>' : '') +
+    (scene.obstacles.some(function (o) { return o.type === 'heightmap'; }) ? '<div><i style="background:linear-gradient(#d9c9a3,#6b5a3e)"></i>terrain (heightmap)</div>' : '') +
     (nMoving ? '<div><i style="background:#9c86c4"></i>moving obstacle (runs: moves with t)</div>' : '') +
     (nHidden ? '<div><i style="border:1px solid #8a9bb0;box-sizing:border-box"></i>hidden obstacle, not sensed yet</div>' : '') +
     (runs.length ? '<div><i style="background:#ffb27f;border-radius:2px;height:5px"></i>planned horizon at t (lighter)</div>' : '') +
@@ -460,8 +497,10 @@
 
   resize();
   frameAll();
-  var m = /(?:^#|&)t=([0-9.eE+-]+|end)/.exec(location.hash);
-  setTime(m ? (m[1] === 'end' ? tEnd : Number(m[1])) : 0);
+  // The time at load: #t=SECONDS or #t=end in the page's address (default: the end, every path drawn).
+  var m = /(?:^#|&)t=(end|[0-9.eE+-]+)/.exec(location.hash);
+  var t0 = m && m[1] !== 'end' ? Number(m[1]) : tEnd;
+  setTime(isFinite(t0) ? t0 : tEnd);
   render();
 
   // For tests: the path colours in legend order, the horizons per overlay.

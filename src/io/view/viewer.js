@@ -23,11 +23,12 @@
     TERRAIN_HIGH = new THREE.Color('#d9c9a3'), GOAL = 0x2ca02c, START = 0x222222, BOUNDS = 0x5a6573;
 
   // ---------------------------------------------------------------- extent of the scene
-  var box = new THREE.Box3();
+  var box = new THREE.Box3(), items = [];  // items: the balls (centre, radius) the camera frames
   function grow(p, r) {
     if (p === null || p === undefined) return;
     r = r || 0;
     for (var i = 0; i < 3; ++i) if (p[i] === null || !isFinite(p[i])) return;
+    items.push({ c: new THREE.Vector3(p[0], p[1], p[2]), r: r });
     box.expandByPoint(new THREE.Vector3(p[0] - r, p[1] - r, p[2] - r));
     box.expandByPoint(new THREE.Vector3(p[0] + r, p[1] + r, p[2] + r));
   }
@@ -97,8 +98,10 @@
     g.fillText(text, 8, c.height / 2);
     var tex = new THREE.CanvasTexture(c);
     tex.minFilter = THREE.LinearFilter;
-    var s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, transparent: true }));
-    var h = (scale || 0.032) * L;
+    // A constant size on the screen (no perspective: a label near the camera stays legible, not huge).
+    var s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, transparent: true,
+      sizeAttenuation: false }));
+    var h = scale || 0.032;
     s.scale.set(h * c.width / c.height, h, 1);
     s.position.copy(at);
     s.renderOrder = 10;
@@ -126,11 +129,11 @@
       floorZ = bmin[2] - 1e-3 * L;  // just under the lowest state (no z-fighting with flat terrain)
     }
     world.add(edges);
-    label('x ' + fmt(bmax[0]), new THREE.Vector3(bmax[0], bmin[1], floorZ), '#5a6573', 0.034);
-    label('y ' + fmt(bmax[1]), new THREE.Vector3(bmin[0], bmax[1], floorZ), '#5a6573', 0.034);
+    label('x ' + fmt(bmax[0]), new THREE.Vector3(bmax[0], bmin[1], floorZ), '#5a6573', 0.045);
+    label('y ' + fmt(bmax[1]), new THREE.Vector3(bmin[0], bmax[1], floorZ), '#5a6573', 0.045);
     label('(' + fmt(bmin[0]) + ', ' + fmt(bmin[1]) + (dim === 3 ? ', ' + fmt(bmin[2]) : '') + ')',
-      new THREE.Vector3(bmin[0], bmin[1], floorZ), '#5a6573', 0.034);
-    if (dim === 3) label('z ' + fmt(bmax[2]), new THREE.Vector3(bmin[0], bmin[1], bmax[2]), '#5a6573', 0.034);
+      new THREE.Vector3(bmin[0], bmin[1], floorZ), '#5a6573', 0.045);
+    if (dim === 3) label('z ' + fmt(bmax[2]), new THREE.Vector3(bmin[0], bmin[1], bmax[2]), '#5a6573', 0.045);
   }
   (function floorGrid() {
     var gx0 = boundsFinite ? bmin[0] : box.min.x, gx1 = boundsFinite ? bmax[0] : box.max.x;
@@ -264,9 +267,11 @@
   };
   function tube(points, radius, material) {
     var uniq = points.filter(function (p, i) { return i === 0 || p.distanceTo(points[i - 1]) > 1e-9; });
-    if (uniq.length < 2) {
+    if (uniq.length < 2) {  // a path that stays at one point (or none: no_path, limit_reached)
       var dot = new THREE.Mesh(new THREE.SphereBufferGeometry(radius * 1.5, 12, 8), material);
       if (uniq.length) dot.position.copy(uniq[0]);
+      dot.visible = uniq.length > 0;
+      dot.userData = {};
       return dot;
     }
     var curve = new PolylineCurve(uniq);
@@ -401,8 +406,9 @@
       tr.color + '"></span>' + esc(o.label) + '</div><table>' +
       '<tr><td>' + (o.kind === 'run' ? 'run' : 'result') + '</td><td class="status-' + (ok ? esc(o.status) : 'other') + '">' +
       esc(o.status) + '</td></tr>' +
-      (o.kind === 'run' ? '<tr><td>plant</td><td>' + esc(o.plant) + '</td></tr>' : '<tr><td>cost</td><td>' + num(o.cost, '', 3) + '</td></tr>') +
-      '<tr><td>path length</td><td>' + num(o.path_length, 'm', 3) + '</td></tr>' +
+      (o.kind === 'run' ? '<tr><td>plant</td><td>' + esc(o.plant) + '</td></tr>'
+        : '<tr><td>cost</td><td>' + (o.t.length ? num(o.cost, '', 3) : '&ndash; (no path)') + '</td></tr>') +
+      '<tr><td>path length</td><td>' + (o.t.length ? num(o.path_length, 'm', 3) : '&ndash;') + '</td></tr>' +
       '<tr><td>planning time</td><td>' + (o.planning_time_s >= 1 ? num(o.planning_time_s, 's', 2) : num(o.planning_time_s * 1000, 'ms', 1)) +
       (o.kind === 'run' ? ' (' + o.replans.length + ' replans)' : '') + '</td></tr></table></div>';
   });
@@ -465,13 +471,18 @@
     var right = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 0);
     var up = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 1);
     var tv = Math.tan(camera.fov * Math.PI / 360), th = tv * camera.aspect, dist = 0;
-    for (var c = 0; c < 8; ++c) {
-      var p = new THREE.Vector3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y,
-        c & 4 ? box.max.z : box.min.z).sub(center);
-      var w = p.dot(dir);
-      dist = Math.max(dist, Math.abs(p.dot(right)) / th + w, Math.abs(p.dot(up)) / tv + w);
-    }
-    dist = 1.12 * Math.max(dist, 1e-3 * L);
+    var lo = [Infinity, Infinity], hi = [-Infinity, -Infinity];
+    items.forEach(function (it) {  // centre the view on the items' extent across and up the screen
+      var p = it.c.clone().sub(center), u = p.dot(right), v = p.dot(up);
+      lo = [Math.min(lo[0], u - it.r), Math.min(lo[1], v - it.r)];
+      hi = [Math.max(hi[0], u + it.r), Math.max(hi[1], v + it.r)];
+    });
+    if (items.length) center.addScaledVector(right, (lo[0] + hi[0]) / 2).addScaledVector(up, (lo[1] + hi[1]) / 2);
+    items.forEach(function (it) {
+      var p = it.c.clone().sub(center), w = p.dot(dir) + it.r;
+      dist = Math.max(dist, (Math.abs(p.dot(right)) + it.r) / th + w, (Math.abs(p.dot(up)) + it.r) / tv + w);
+    });
+    dist = 1.1 * Math.max(dist, 1e-3 * L);
     camera.position.copy(center).addScaledVector(dir, dist);
     camera.near = dist * 1e-3; camera.far = dist * 50;
     camera.updateProjectionMatrix();
@@ -493,7 +504,7 @@
   controls.addEventListener('start', function () { userMoved = true; });
   function onResize() { resize(); if (!userMoved) frameAll(); render(); }
   if (window.ResizeObserver) new ResizeObserver(onResize).observe(host);
-  else window.addEventListener('resize', onResize);
+  window.addEventListener('resize', onResize);
 
   resize();
   frameAll();

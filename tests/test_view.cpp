@@ -319,3 +319,25 @@ TEST_CASE("view: write_view is atomic and writes nothing for a bad overlay", "[v
   CHECK(entries == 1);  // view.html only
   fs::remove_all(dir);
 }
+
+TEST_CASE("view: 2-D boxes and polygons in world coordinates (z = 0, infinite prisms)", "[view]") {
+  json f = json::parse(read_file(data / "cli/open_water.json"));
+  f["obstacles"].push_back(json::parse(R"({"type": "polygon", "vertices": [[10, 2], [14, 2], [14, 6], [12, 4], [10, 6]]})"));
+  const json s = scene_of(io::view_html(io::parse_scenario(f.dump()), {}));
+  REQUIRE(s["obstacles"].size() == f["obstacles"].size());
+  for (std::size_t i = 0; i < f["obstacles"].size(); ++i) {
+    const json& fo = f["obstacles"][i];
+    const json& so = s["obstacles"][i];
+    CHECK(so["type"] == fo["type"]);
+    if (fo["type"] == "box") {
+      CHECK(as_vec(so["center"]) == pos3(fo["center"], 0, 2));
+      CHECK(as_vec(so["size"]) == pos3(fo["size"], 0, 2));
+      CHECK(so["yaw"].get<double>() == fo.value("yaw", 0.0));
+    } else if (fo["type"] == "polygon") {
+      CHECK(so["vertices"] == fo["vertices"]);
+      CHECK(so["z_range"] == json::array({nullptr, nullptr}));  // infinite in 2-D
+    }
+    CHECK(so["velocity"] == json::array({0.0, 0.0, 0.0}));
+  }
+  CHECK(s["start"]["attitude"][2].get<double>() == f["start"]["state"][2].get<double>());  // kinematic2d: psi = state[2]
+}

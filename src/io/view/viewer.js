@@ -129,11 +129,11 @@
       floorZ = bmin[2] - 1e-3 * L;  // just under the lowest state (no z-fighting with flat terrain)
     }
     world.add(edges);
-    label('x ' + fmt(bmax[0]), new THREE.Vector3(bmax[0], bmin[1], floorZ), '#5a6573', 0.045);
-    label('y ' + fmt(bmax[1]), new THREE.Vector3(bmin[0], bmax[1], floorZ), '#5a6573', 0.045);
+    label('x ' + fmt(bmax[0]), new THREE.Vector3(bmax[0], bmin[1], floorZ), '#5a6573', 0.03);
+    label('y ' + fmt(bmax[1]), new THREE.Vector3(bmin[0], bmax[1], floorZ), '#5a6573', 0.03);
     label('(' + fmt(bmin[0]) + ', ' + fmt(bmin[1]) + (dim === 3 ? ', ' + fmt(bmin[2]) : '') + ')',
-      new THREE.Vector3(bmin[0], bmin[1], floorZ), '#5a6573', 0.045);
-    if (dim === 3) label('z ' + fmt(bmax[2]), new THREE.Vector3(bmin[0], bmin[1], bmax[2]), '#5a6573', 0.045);
+      new THREE.Vector3(bmin[0], bmin[1], floorZ), '#5a6573', 0.03);
+    if (dim === 3) label('z ' + fmt(bmax[2]), new THREE.Vector3(bmin[0], bmin[1], bmax[2]), '#5a6573', 0.03);
   }
   (function floorGrid() {
     var gx0 = boundsFinite ? bmin[0] : box.min.x, gx1 = boundsFinite ? bmax[0] : box.max.x;

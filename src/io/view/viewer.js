@@ -404,6 +404,7 @@
     var o = tr.overlay, ok = o.status === 'success' || o.status === 'goal_reached';
     html += '<div class="overlay" data-color="' + tr.color + '"><div class="name"><span class="swatch" style="background:' +
       tr.color + '"></span>' + esc(o.label) + '</div><table>' +
+      (o.scenario !== scene.scenario ? '<tr><td>scenario</td><td>' + esc(o.scenario) + ' (another name)</td></tr>' : '') +
       '<tr><td>' + (o.kind === 'run' ? 'run' : 'result') + '</td><td class="status-' + (ok ? esc(o.status) : 'other') + '">' +
       esc(o.status) + '</td></tr>' +
       (o.kind === 'run' ? '<tr><td>plant</td><td>' + esc(o.plant) + '</td></tr>'

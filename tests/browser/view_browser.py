@@ -14,6 +14,7 @@ Exit 77 (CTest SKIP_RETURN_CODE) when no Chromium is installed (cmake/install-de
 Standard library only, plus PIL when present (else the PNG is decoded here with zlib).
 """
 import argparse
+import json
 import os
 import re
 import shutil
@@ -144,12 +145,35 @@ def main():
     legend = re.findall(r'class="overlay" data-color="(#[0-9a-fA-F]{6})"', dom)
     if not legend:
         sys.exit("FAIL: no legend entry in the panel")
-    want = tuple(int(legend[0][i:i + 2], 16) for i in (1, 3, 5))
+    path_rgb = tuple(int(legend[0][i:i + 2], 16) for i in (1, 3, 5))
     if args.mode == "run":
         horizons = [int(x) for x in attrs.get("data-view-horizons", "0").split(",") if x]
         print(f"horizons: {horizons}")
         if not horizons or horizons[0] < 1:
             sys.exit("FAIL: the run's replanned horizons are not on the page")
+        # Hidden obstacles appear when the run revealed them: as many as were revealed by time t.
+        with open(doc) as f:
+            revealed = json.load(f)["revealed"]
+        want_known = len({r["obstacle"] for r in revealed if r["t"] <= t})
+        got_known = int(attrs.get("data-view-revealed", "-1"))
+        print(f"revealed by t = {t}: {got_known} drawn, {want_known} in the run")
+        if got_known != want_known or not revealed:
+            sys.exit(f"FAIL: {got_known} hidden obstacles drawn as sensed at t = {t}, the run revealed {want_known}")
+        # Moving obstacles are drawn where their velocity has taken them (spheres and boxes: the centre).
+        with open(args.scenario) as f:
+            obstacles = json.load(f)["obstacles"]
+        moving = [k for k, o in enumerate(obstacles) if any(v != 0 for v in o.get("velocity", []))]
+        if moving and obstacles[moving[0]]["type"] in ("sphere", "box"):
+            k, o = moving[0], obstacles[moving[0]]
+            centre = [o["center"][i] + o["velocity"][i] * t for i in (0, 1)]
+            try:
+                got = [float(v) for v in attrs.get("data-view-moving", "").split(",")]
+                assert len(got) == 3 and got[0] == got[0]
+            except (ValueError, AssertionError):
+                sys.exit(f"FAIL: the page reports no moving obstacle ({attrs.get('data-view-moving')!r})")
+            print(f"moving obstacle {k} at t = {t}: drawn at {got[1:]}, expected {centre}")
+            if int(got[0]) != k or max(abs(got[1 + i] - centre[i]) for i in (0, 1)) > 1e-6:
+                sys.exit("FAIL: the moving obstacle is not where its velocity takes it")
 
     if not os.path.exists(shot):
         sys.exit(f"FAIL: no screenshot written\n{p.stderr[-3000:]}")
@@ -166,7 +190,7 @@ def main():
             colours.add(c)
             if max(abs(c[i] - BACKGROUND[i]) for i in range(3)) > 8:
                 non_background += 1
-            if c == want:
+            if c == path_rgb:
                 exact += 1
     area = (x1 - x0) * (y1 - y0)
     print(f"canvas {x1 - x0} x {y1 - y0}: {len(colours)} colours, {100.0 * non_background / area:.1f}% "

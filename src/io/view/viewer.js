@@ -384,6 +384,10 @@
       if (ob.hidden) { var known = now >= ob.reveal; ob.mesh.visible = known; if (ob.ghost) ob.ghost.visible = !known; }
     });
     else obstacles.forEach(function (ob) { if (ob.ghost) ob.ghost.visible = false; });
+    // For tests: hidden obstacles drawn as known now; the first moving obstacle's drawn x, y.
+    body.dataset.viewRevealed = String(obstacles.filter(function (ob) { return ob.hidden && ob.mesh.visible; }).length);
+    var mk = obstacles.findIndex(function (ob) { return ob.velocity.lengthSq() > 0; });
+    if (mk >= 0) body.dataset.viewMoving = [mk, obstacles[mk].mesh.position.x, obstacles[mk].mesh.position.y].join(',');
     clock.textContent = 't = ' + now.toFixed(1) + ' s / ' + tEnd.toFixed(1) + ' s';
     slider.value = tEnd > 0 ? Math.round(1000 * now / tEnd) : 0;
     body.dataset.viewTime = String(now);

@@ -155,7 +155,7 @@ if(TARGET sbmpc_cli)
     add_test(NAME browser:view-loop-2d
              COMMAND ${SBMPC_BROWSER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_browser.py
                      --sbmpc $<TARGET_FILE:sbmpc_cli> --mode run --scenario ${SBMPC_CLI_DATA}/scenarios/loop-2d/000.json
-                     --time 8 --work ${SBMPC_CLI_WORK}/browser-loop-2d)
+                     --time 9.75 --work ${SBMPC_CLI_WORK}/browser-loop-2d)
     set_tests_properties(browser:view-sec-4.2.4 browser:view-loop-2d
                          PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 180)
   endif()

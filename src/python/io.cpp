@@ -8,8 +8,10 @@
 #include <sbmpc/io/result.hpp>
 #include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
+#include <sbmpc/io/view.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sbmpc::python {
@@ -238,6 +240,30 @@ void bind_io(py::module_& m) {
         return io::run_scenario(s.scenario);
       },
       py::arg("scenario"));
+
+  // The viewer (io::view_html / write_view): overlays as (label, document text) pairs.
+  auto overlays = [](const std::vector<std::pair<std::string, std::string>>& docs) {
+    std::vector<io::ViewOverlay> out;
+    for (const auto& [label, json] : docs) out.push_back({label, json});
+    return out;
+  };
+  m.def(
+      "_view_html",
+      [overlays](const PyScenario& s, const std::vector<std::pair<std::string, std::string>>& docs) {
+        const auto o = overlays(docs);
+        py::gil_scoped_release release;
+        return io::view_html(s.scenario, o);
+      },
+      py::arg("scenario"), py::arg("overlays"));
+  m.def(
+      "_write_view",
+      [overlays](const PyScenario& s, const std::vector<std::pair<std::string, std::string>>& docs,
+                 const std::string& path) {
+        const auto o = overlays(docs);
+        py::gil_scoped_release release;
+        io::write_view(s.scenario, o, path);
+      },
+      py::arg("scenario"), py::arg("overlays"), py::arg("path"));
 }
 
 }  // namespace sbmpc::python

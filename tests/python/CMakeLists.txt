@@ -6,7 +6,7 @@ set(_sbmpc_py_env "PYTHONPATH=${SBMPC_PYTHON_DIR}" "SBMPC_DATA_DIR=${CMAKE_SOURC
 if(TARGET sbmpc_cli)
   list(APPEND _sbmpc_py_env "SBMPC_CLI=$<TARGET_FILE:sbmpc_cli>")
 endif()
-foreach(name test_files test_typed test_python_model test_gil)
+foreach(name test_files test_typed test_python_model test_gil test_view)
   add_test(NAME python:${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py)
   set_tests_properties(python:${name} PROPERTIES LABELS python ENVIRONMENT "${_sbmpc_py_env}")

@@ -55,7 +55,7 @@ __all__ = [
     "KnownObstacle", "Kinematic2D", "Kinematic3D", "NpsAuv2Decoupled", "NpsAuv2Full", "NpsInputSampling",
     "Planner", "Polygon", "Problem", "ProblemError", "PythonModel", "Result", "Run", "Scenario",
     "ScenarioError", "ScenarioWarning", "Settings", "Sphere", "World", "default_problem", "load_result",
-    "load_scenario", "plan", "simulate", "run",
+    "load_scenario", "plan", "simulate", "run", "view", "View",
 ]
 
 
@@ -160,3 +160,67 @@ def run(scenario, strict=False):
     Raises ScenarioError naming the field when the scenario cannot run.
     """
     return _sbmpc._run(load_scenario(scenario, strict))
+
+
+class View:
+    """A viewer page (what `sbmpc view` writes): .html (the whole self-contained
+    page), .path (where it was written, or None). In Jupyter it displays inline
+    (an iframe holding the page) when it is a cell's value."""
+
+    def __init__(self, html, path=None):
+        self.html = html
+        self.path = path
+
+    def _repr_html_(self):
+        import html as _html
+
+        return ('<iframe style="width:100%;height:600px;border:0" srcdoc="'
+                + _html.escape(self.html, quote=True) + '"></iframe>')
+
+    def __repr__(self):
+        where = f", written to {self.path!r}" if self.path else ""
+        return f"View({len(self.html)} bytes{where})"
+
+
+def _overlay(document, k):
+    """(label, document text) for view(): a Result, a Run, a dict or a path."""
+    if isinstance(document, (Result, Run)):
+        return (f"{document.status} {k + 1}", document.to_json())
+    if isinstance(document, dict):
+        return (str(document.get("scenario", f"document {k + 1}")), _to_json(document))
+    if isinstance(document, (str, _os.PathLike)):
+        path = _os.fspath(document)
+        try:
+            with open(path, encoding="utf-8") as f:
+                return (path, f.read())
+        except OSError as e:
+            raise ScenarioError(f"{path}: cannot open file ({e.strerror})") from None
+    raise TypeError(f"overlays[{k}]: expected a Result, a Run, a dict or a path, got {type(document).__name__}")
+
+
+def view(scenario, *overlays, out=None, labels=None, strict=False):
+    """The interactive 3-D viewer page, as `sbmpc view SCENARIO [RESULT_OR_RUN ...] -o OUT` writes it.
+
+    scenario: a path, a dict or a Scenario (see load_scenario).
+    overlays: results or closed-loop runs to draw, each a Result (from plan()
+        or simulate()), a Run (from run()), a dict (a sbmpc-result/1 or
+        sbmpc-run/1 document) or a path to such a file. Each gets its own colour
+        and a legend entry labelled with `labels[k]` when given, else the path
+        for files (as the command line labels them) or the status for objects.
+    out: when given, the page is also written there atomically (no partial file).
+
+    Returns a View (.html, .path) that displays inline in Jupyter. Raises
+    ScenarioError "<label>: <field>: <reason>" for an overlay that is not a
+    result or run of the scenario's model (nothing is written then).
+    """
+    s = load_scenario(scenario, strict)
+    docs = [_overlay(d, k) for k, d in enumerate(overlays)]
+    if labels is not None:
+        labels = list(labels)
+        if len(labels) != len(docs):
+            raise ValueError(f"labels: expected {len(docs)} labels (one per overlay), got {len(labels)}")
+        docs = [(str(label), text) for label, (_, text) in zip(labels, docs)]
+    html = _sbmpc._view_html(s, docs)
+    if out is not None:
+        _sbmpc._write_view(s, docs, _os.fspath(out))
+    return View(html, _os.fspath(out) if out is not None else None)

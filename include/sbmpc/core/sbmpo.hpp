@@ -589,17 +589,7 @@ class Sbmpo {
     for (std::uint32_t v = first_real; v < count; ++v) {
       if (!nodes_[v].expanded) continue;
       if (out_of_time(t0) || graph_bytes() > settings_.max_graph_bytes) return Refinement::limit;
-      const auto own_cell = grid_.cell_of(nodes_[v].x);
-      for (auto s = static_cast<std::uint32_t>(old); s < samples_.size(); ++s) {
-        const Input u = edge_input(nodes_[v], s);
-        const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
-        if (!r.valid) continue;
-        nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
-        const std::uint32_t w = target_of(r, own_cell);
-        if (w == npos) continue;
-        add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
-        update_vertex(w);
-      }
+      add_out_edges(v, static_cast<std::uint32_t>(old), /*update_targets=*/true);
     }
     drain_pending();
     return Refinement::refined;
@@ -772,8 +762,15 @@ class Sbmpo {
       edges_[e].usable = e == nodes_[v].best_in || same_arrival(edges_[e], nodes_[v]);
     nodes_[v].expanded = true;
     nodes_[v].reach = 0.0;
+    add_out_edges(v, 0, /*update_targets=*/false);  // the expansion updates them (Alg. 2)
+    ++stats_.generations;
+  }
+
+  /// Integrate samples [first, end) from node v's state and add an edge per valid
+  /// rollout that leaves v's cell (Alg. 3); refine() also updates each target.
+  void add_out_edges(std::uint32_t v, std::uint32_t first, bool update_targets) {
     const auto own_cell = grid_.cell_of(nodes_[v].x);
-    for (std::uint32_t s = 0; s < samples_.size(); ++s) {
+    for (std::uint32_t s = first; s < samples_.size(); ++s) {
       const Input u = edge_input(nodes_[v], s);
       const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
       if (!r.valid) continue;
@@ -781,8 +778,8 @@ class Sbmpo {
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
       add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
+      if (update_targets) update_vertex(w);
     }
-    ++stats_.generations;
   }
 
   /// Re-derive node v's out-edges after a world change; update changed targets.

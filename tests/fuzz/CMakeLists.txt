@@ -46,8 +46,18 @@ set(SBMPC_FUZZ_SANITIZERS "address,undefined" CACHE STRING "Sanitizers of the fu
 set(SBMPC_FUZZ_FLAGS -fsanitize=${SBMPC_FUZZ_SANITIZERS} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
     -UNDEBUG -D_GLIBCXX_ASSERTIONS)
 get_target_property(sbmpc_sources sbmpc SOURCES)
-list(TRANSFORM sbmpc_sources PREPEND ${CMAKE_SOURCE_DIR}/)
-add_library(sbmpc_fuzz_lib STATIC ${sbmpc_sources})
+# Relative to the source folder, except the generated view assets (absolute, in the build folder;
+# made by the sbmpc target's custom command, hence the dependency).
+set(sbmpc_fuzz_sources "")
+foreach(f IN LISTS sbmpc_sources)
+  if(IS_ABSOLUTE "${f}")
+    list(APPEND sbmpc_fuzz_sources "${f}")
+  else()
+    list(APPEND sbmpc_fuzz_sources "${CMAKE_SOURCE_DIR}/${f}")
+  endif()
+endforeach()
+add_library(sbmpc_fuzz_lib STATIC ${sbmpc_fuzz_sources})
+add_dependencies(sbmpc_fuzz_lib sbmpc)
 target_compile_features(sbmpc_fuzz_lib PUBLIC cxx_std_20)
 target_link_libraries(sbmpc_fuzz_lib PUBLIC sbmpc_core PRIVATE fcl nlohmann_json::nlohmann_json sbmpc_warnings)
 target_compile_options(sbmpc_fuzz_lib PUBLIC ${SBMPC_FUZZ_FLAGS} PRIVATE -fsanitize=fuzzer-no-link)

@@ -9,6 +9,8 @@
 // controls and checked against FCL's exact collision queries). Each scenario is
 // an io::TypedScenario (world built by io::make_scenario), planned by one
 // io::ScenarioPlanner. --expect successes=N: exit 1 unless N plans succeed.
+// Also the success rate of the dissertation's search (planner.max_refinements 0):
+// a plan that refined (its B = 10 graph ran dry) is planned again without refinement.
 // --delta-u DV,DW: also plan every scenario with delta-u sampling (sec. 5.2,
 // Fig. 5.3b; Problem::input_change = (DV m/s, DW rad/s)) and print control
 // smoothness (sum and max of |u_k+1 - u_k| over consecutive controls) and path
@@ -101,6 +103,9 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(seed);
   std::vector<double> times, lengths, expansions;
   int successes = 0, verified = 0;
+  // Refinement (issue 13): plans that refined are planned again with the dissertation's
+  // search (max_refinements 0); every other plan is that search's plan bit for bit.
+  int refined = 0, dissertation_successes = 0;
   struct Shown {
     std::vector<Circle> obstacles;
     std::vector<Vec<2>> path;
@@ -135,6 +140,14 @@ int main(int argc, char** argv) {
     const auto plan = planner.plan_plan(sc);
     times.push_back(plan.planning_time_s);
     expansions.push_back(static_cast<double>(plan.expansions));
+    if (plan.refinements > 0) {
+      ++refined;
+      io::TypedScenario<Model> plain = sc;
+      plain.settings.max_refinements = 0;
+      dissertation_successes += planner.plan_plan(plain).status == sbmpc::PlanStatus::success;
+    } else {
+      dissertation_successes += plan.status == sbmpc::PlanStatus::success;
+    }
     if (plan.status == sbmpc::PlanStatus::success) {
       ++successes;
       lengths.push_back(plan.path_length);
@@ -178,6 +191,8 @@ int main(int argc, char** argv) {
   std::printf("%-28s %12.2f m %16s\n", "mean distance (successes)", ex::mean(lengths), "30.62 m");
   std::printf("%-28s %14.0f\n", "median expansions", ex::median(expansions));
   std::printf("%-28s %10d/%d\n", "plans re-verified", verified, successes);
+  std::printf("%-28s %13.0f%% %15s  (max_refinements 0; %d of %d plans refined)\n", "success, no refinement",
+              100.0 * dissertation_successes / count, "", refined, count);
   std::printf("(dissertation: 2.93 GHz Core 2 Duo; here: this machine, one thread)\n");
 
   if (delta_u) {

@@ -102,6 +102,17 @@ double dijkstra(const LatticeModel& m, const Circles& world, const std::vector<V
   return sbmpc::infinity;
 }
 
+/// A closed ring of 64 circles (radius 0.9) of radius 6 around (15, 15), the lattice goal
+/// of the exhaustion tests: no path gets in.
+Circles ring_around_goal() {
+  Circles walled;
+  for (int i = 0; i < 64; ++i) {
+    const double a = i * 2 * std::numbers::pi / 64;
+    walled.balls.push_back({Vec<2>(15 + 6 * std::cos(a), 15 + 6 * std::sin(a)), 0.9});
+  }
+  return walled;
+}
+
 Circles random_circles(std::mt19937& rng, int n, double lo, double hi, double rmin, double rmax) {
   std::uniform_real_distribution<double> c(lo, hi), r(rmin, rmax);
   Circles w;
@@ -334,11 +345,7 @@ TEST_CASE("start inside the goal region gives the empty plan", "[search][goal]")
 
 TEST_CASE("limits and exhaustion give limit_reached and no_path", "[search][status]") {
   const LatticeModel m;
-  Circles walled;  // a ring of circles enclosing the goal
-  for (int i = 0; i < 64; ++i) {
-    const double a = i * 2 * 3.14159265358979 / 64;
-    walled.balls.push_back({Vec<2>(15 + 6 * std::cos(a), 15 + 6 * std::sin(a)), 0.9});
-  }
+  const Circles walled = ring_around_goal();
   auto s = lattice_settings(12, 1);
   sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
   pr.start = Vec<2>(2, 2);
@@ -1299,11 +1306,7 @@ TEST_CASE("refinement rescues 2-D kinematic searches that run dry, and changes n
 
 TEST_CASE("an unreachable goal ends no_path at the refinement floor", "[search][refine][status]") {
   const LatticeModel m;
-  Circles walled;  // a closed ring of circles around the goal
-  for (int i = 0; i < 64; ++i) {
-    const double a = i * 2 * std::numbers::pi / 64;
-    walled.balls.push_back({Vec<2>(15 + 6 * std::cos(a), 15 + 6 * std::sin(a)), 0.9});
-  }
+  const Circles walled = ring_around_goal();
   auto s = lattice_settings(3, 1);
   sbmpc::Sbmpo<LatticeModel, Circles>::Problem pr;
   pr.start = Vec<2>(2, 2);

@@ -79,6 +79,16 @@ io::Scenario load_scenario_warn(const std::string& path) {
   }
 }
 
+/// load_scenario_warn(), with a rejection printed as "sbmpc: FILE: <field>: <reason>" (then nullopt: exit 2).
+std::optional<io::Scenario> load_scenario_or_report(const std::string& path) {
+  try {
+    return load_scenario_warn(path);
+  } catch (const io::ScenarioError& e) {
+    print_error(path, e.what());
+    return std::nullopt;
+  }
+}
+
 /// Print to stdout (no path or "-") or write atomically to `out`.
 void emit(const io::Result& r, const std::string& out) {
   if (out.empty() || out == "-") {
@@ -131,13 +141,8 @@ int cmd_plan(const std::string& scenario_path, const std::string& out, bool quie
 // ---------------------------------------------------------------------------
 int cmd_simulate(const std::string& scenario_path, const std::string& controls_path, const std::string& out,
                  bool quiet) {
-  std::optional<io::Scenario> scenario;
-  try {
-    scenario.emplace(load_scenario_warn(scenario_path));
-  } catch (const io::ScenarioError& e) {
-    print_error(scenario_path, e.what());
-    return exit_bad_input;
-  }
+  const std::optional<io::Scenario> scenario = load_scenario_or_report(scenario_path);
+  if (!scenario) return exit_bad_input;
   io::ControlSequence controls;
   try {
     const int input_dim = scenario->visit([](const auto& s) { return std::decay_t<decltype(s)>::Model::input_dim; });
@@ -200,13 +205,8 @@ int cmd_run(const std::string& scenario_path, const std::string& out, bool quiet
 // ---------------------------------------------------------------------------
 int cmd_view(const std::string& scenario_path, const std::vector<std::string>& overlay_paths, const std::string& out,
              bool quiet) {
-  std::optional<io::Scenario> scenario;
-  try {
-    scenario.emplace(load_scenario_warn(scenario_path));
-  } catch (const io::ScenarioError& e) {
-    print_error(scenario_path, e.what());
-    return exit_bad_input;
-  }
+  const std::optional<io::Scenario> scenario = load_scenario_or_report(scenario_path);
+  if (!scenario) return exit_bad_input;
   std::vector<io::ViewOverlay> overlays;
   std::string html;
   try {  // each overlay's errors read "<its path>: <field>: <reason>"
@@ -218,7 +218,7 @@ int cmd_view(const std::string& scenario_path, const std::vector<std::string>& o
   }
   try {
     if (out == "-") std::cout << html << std::flush;
-    else io::write_view(*scenario, overlays, out);
+    else io::write_view(html, out);
   } catch (const std::exception& e) {
     print_error("-o", e.what());
     return exit_bad_input;

@@ -370,8 +370,9 @@ std::string view_html(const Scenario& scenario, const std::vector<ViewOverlay>& 
 }
 
 void write_view(const Scenario& scenario, const std::vector<ViewOverlay>& overlays, const std::filesystem::path& out) {
-  const std::string html = view_html(scenario, overlays);  // a bad overlay throws before anything is written
-  detail::write_file_atomic(out, html);
+  write_view(view_html(scenario, overlays), out);  // a bad overlay throws before anything is written
 }
+
+void write_view(const std::string& html, const std::filesystem::path& out) { detail::write_file_atomic(out, html); }
 
 }  // namespace sbmpc::io

@@ -257,13 +257,11 @@ void bind_io(py::module_& m) {
       py::arg("scenario"), py::arg("overlays"));
   m.def(
       "_write_view",
-      [overlays](const PyScenario& s, const std::vector<std::pair<std::string, std::string>>& docs,
-                 const std::string& path) {
-        const auto o = overlays(docs);
+      [](const std::string& html, const std::string& path) {
         py::gil_scoped_release release;
-        io::write_view(s.scenario, o, path);
+        io::write_view(html, path);
       },
-      py::arg("scenario"), py::arg("overlays"), py::arg("path"));
+      py::arg("html"), py::arg("path"));
 }
 
 }  // namespace sbmpc::python

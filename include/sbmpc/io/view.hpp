@@ -49,5 +49,8 @@ struct ViewOverlay {
 /// naming `out` when it cannot be written.
 void write_view(const Scenario& scenario, const std::vector<ViewOverlay>& overlays,
                 const std::filesystem::path& out);
+/// Write a page view_html() made to `out` atomically (for callers that also keep the text).
+/// \throws std::runtime_error naming `out` when it cannot be written.
+void write_view(const std::string& html, const std::filesystem::path& out);
 
 }  // namespace sbmpc::io

@@ -222,5 +222,5 @@ def view(scenario, *overlays, out=None, labels=None, strict=False):
         docs = [(str(label), text) for label, (_, text) in zip(labels, docs)]
     html = _sbmpc._view_html(s, docs)
     if out is not None:
-        _sbmpc._write_view(s, docs, _os.fspath(out))
+        _sbmpc._write_view(html, _os.fspath(out))
     return View(html, _os.fspath(out) if out is not None else None)

@@ -8,16 +8,23 @@
 //  - BM_PlanNamed: steep hill (spheres / terrain) and local minima, warm workspace.
 //  - BM_PlanCliffCoarse: the cliff as 39 spheres / one box / one polygon / terrain
 //    at grid 0.5 m (the 0.1 m runs take 0.4-0.8 M expansions: examples/03).
+//  - BM_PlanCliffFine: the cliff at the dissertation's grid 0.1 m, as 39 spheres
+//    (/0, sec. 4.2.2: B = 35) and as terrain (/1, also B = 35), with examples/03's
+//    cliff budget of 800000 expansions; one plan each (tens of seconds and about
+//    3 GB each): time, expansions, status, graph bytes and peak resident memory.
 //  - BM_SegmentCliff: one 0.2 m swept-segment query near the cliff for each
 //    representation (the dissertation blamed the 39 spheres for its 117 s).
+// Skip the slow rows with --benchmark_filter=-'GPlusH|CliffFine'.
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "../examples/03_sec_4_2_scenarios.hpp"
@@ -104,6 +111,48 @@ void BM_PlanCliffCoarse(benchmark::State& state) {
   plan_warm(state, c, 0.5);
 }
 BENCHMARK(BM_PlanCliffCoarse)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// The cliff at grid 0.1 m, one plan from a new planner: /0 the 39 spheres with B = 35
+/// (sec. 4.2.2, the dissertation's 117.02 s row), /1 the cliff as terrain; the cases'
+/// own settings (examples/03_sec_4_2_scenarios.hpp: grid 0.1 m in position, T = 0.1 s,
+/// period 1 s, f = 0.8 g + h, no wall-clock limit) with examples/03's cliff budget of
+/// 800000 expansions. Counters: planning time, expansions, success (1/0; the status is
+/// in the label), graph_bytes() after the plan and the peak resident memory.
+/// peak_rss_bytes is VmHWM reset just before the world and planner are built
+/// (/proc/self/clear_refs), so it is this row's own peak, including the process's
+/// baseline (rss_start_bytes: the loaded families and what earlier rows left mapped).
+/// Where that reset fails the label says "process peak": the figure is then the
+/// lifetime peak of the process (run the row alone, --benchmark_filter=BM_PlanCliffFine/1).
+void BM_PlanCliffFine(benchmark::State& state) {
+  const Case cases[] = {cliff(), cliff_terrain()};
+  Case c = cases[state.range(0)];
+  c.settings.max_expansions = 800000;
+  c.settings.time_limit = 0.0;
+  const bool own_peak = sbmpc_bench::reset_peak_rss();
+  const std::size_t rss_start = sbmpc_bench::rss_bytes();
+  const Model model;
+  const World world = make_world(c);
+  Planner planner(model, world, c.settings);
+  Plan plan;
+  for (auto _ : state) {
+    plan = planner.plan(c.problem);
+    benchmark::DoNotOptimize(plan.cost);
+  }
+  state.counters["planning_time_s"] = plan.planning_time_s;
+  state.counters["expansions"] = static_cast<double>(plan.expansions);
+  state.counters["success"] = plan.status == sbmpc::PlanStatus::success ? 1.0 : 0.0;
+  const auto bytes = [](std::size_t n) {  // printed in binary units (Mi, Gi)
+    return benchmark::Counter(static_cast<double>(n), benchmark::Counter::kDefaults, benchmark::Counter::kIs1024);
+  };
+  state.counters["graph_bytes"] = bytes(planner.graph_bytes());
+  state.counters["peak_rss_bytes"] = bytes(sbmpc_bench::peak_rss_bytes());
+  state.counters["rss_start_bytes"] = bytes(rss_start);
+  char grid[16];
+  std::snprintf(grid, sizeof grid, "%.2g", (*c.settings.grid_resolution)[0]);
+  state.SetLabel(c.name + " B " + std::to_string(c.settings.branching) + " grid " + grid + ": " +
+                 std::string(sbmpc::to_string(plan.status)) + (own_peak ? "" : ", process peak"));
+}
+BENCHMARK(BM_PlanCliffFine)->DenseRange(0, 1)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_SegmentCliff(benchmark::State& state) {
   const Case cases[] = {cliff(), cliff_box(), cliff_polygon(), cliff_terrain()};

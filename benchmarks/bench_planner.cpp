@@ -1,7 +1,10 @@
 // Planner benchmarks on the Table 4.3 family (tests/data/scenarios/table-4.3, 100
 // public scenario files): plan time per scenario (median, mean, p90, worst),
 // expansions per second, and the planner's own overhead, i.e. the share of plan
-// time not spent in model integration or collision queries.
+// time not spent in model integration or collision queries; and on the Table 4.4
+// family (tests/data/scenarios/table-4.4, 100 files, B = 10): success, median and
+// the two slowest files (BM_PlanTable44, about 10 s an iteration; skip it with
+// --benchmark_filter=-Table44).
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/io/run.hpp>
@@ -17,6 +20,7 @@
 #include <filesystem>
 #include <memory>
 #include <numeric>
+#include <string>
 #include <vector>
 
 namespace {
@@ -49,17 +53,42 @@ struct RecordingWorld {
 /// A Table 4.3 file as the parser typed it: model, problem, settings, world.
 using Case = sbmpc::io::TypedScenario<Model>;
 
+/// The sorted .json files of tests/data/scenarios/<family>.
+std::vector<std::filesystem::path> family_files(const char* family) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(SBMPC_DATA_DIR "/scenarios") / family))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 const std::vector<Case>& table_4_3() {
   static const std::vector<Case> cases = [] {
     std::vector<Case> out;
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(SBMPC_DATA_DIR "/scenarios/table-4.3"))
-      if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) out.push_back(sbmpc::io::load_scenario(f).as<Model>());
+    for (const auto& f : family_files("table-4.3")) out.push_back(sbmpc::io::load_scenario(f).as<Model>());
     return out;
   }();
   return cases;
+}
+
+/// The Table 4.4 files with their own settings (B = 10, grid 0.1 m, f = 0.8 g + h,
+/// refinement on) but the wall-clock limit off (time_limit = 0), so that the hard
+/// files finish on a loaded machine too; and their file names.
+struct Family {
+  std::vector<Case> cases;
+  std::vector<std::string> names;
+};
+const Family& table_4_4() {
+  static const Family family = [] {
+    Family out;
+    for (const auto& f : family_files("table-4.4")) {
+      out.cases.push_back(sbmpc::io::load_scenario(f).as<Model>());
+      out.cases.back().settings.time_limit = 0.0;
+      out.names.push_back(f.filename().string());
+    }
+    return out;
+  }();
+  return family;
 }
 
 using sbmpc_bench::percentile;
@@ -80,6 +109,36 @@ void BM_PlanTable43(benchmark::State& state) {
   times.report(state);
 }
 BENCHMARK(BM_PlanTable43)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+/// The Table 4.4 family as BM_PlanTable43 (one io::ScenarioPlanner rebound to each file;
+/// each file's median over the iterations, then median / mean / p90 / max over the
+/// files), plus the two slowest files' median times (hardest_ms, second_hardest_ms; their
+/// names in the label) and how many files needed a search refinement (refined_files).
+/// A pass takes about 10 s (two files refine their samples for seconds each), so it
+/// runs a fixed 3 iterations: each file's figure is its median of 3 plans.
+void BM_PlanTable44(benchmark::State& state) {
+  const auto& [cases, names] = table_4_4();
+  sbmpc_bench::FamilyTimes times(cases.size());
+  std::vector<std::size_t> refined(cases.size(), 0);  // plans of each file that refined
+  sbmpc::io::ScenarioPlanner planner;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const auto plan = planner.plan_plan(cases[i]);
+      benchmark::DoNotOptimize(plan.cost);
+      times.add(i, plan);
+      refined[i] += plan.refinements > 0 ? 1 : 0;
+    }
+  }
+  times.report(state);
+  const std::vector<double> medians = times.medians();
+  const std::vector<std::size_t> hard = times.slowest(2);
+  state.counters["hardest_ms"] = 1e3 * medians[hard[0]];
+  state.counters["second_hardest_ms"] = 1e3 * medians[hard[1]];
+  state.counters["refined_files"] =
+      static_cast<double>(std::count_if(refined.begin(), refined.end(), [](std::size_t n) { return n > 0; }));
+  state.SetLabel("hardest " + names[hard[0]] + ", " + names[hard[1]]);
+}
+BENCHMARK(BM_PlanTable44)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 /// Share of plan time outside model integration and collision queries: each scenario is
 /// planned warm (median of 5), then planned once more recording every model call and

@@ -56,6 +56,7 @@ target_compile_options(sbmpc_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clan
 # sbmpc::sbmpc: the core plus the compiled part (FCL world, JSON I/O) in src/.
 add_library(sbmpc
   src/collision/world.cpp
+  src/collision/world_fcl.cpp
   src/collision/broad_phase.cpp
   src/collision/polygon.cpp
   src/collision/heightmap.cpp
@@ -115,6 +116,12 @@ if(SBMPC_BUILD_CLI)
   add_executable(sbmpc_cli src/cli/main.cpp)
   set_target_properties(sbmpc_cli PROPERTIES OUTPUT_NAME sbmpc)
   target_link_libraries(sbmpc_cli PRIVATE sbmpc CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sbmpc_warnings)
+  # The CLI never asks FCL (World's *_fcl reference queries live in their own object file,
+  # src/collision/world_fcl.cpp): with --as-needed libfcl, libccd and liboctomap are not even
+  # loaded, which is most of the dynamic loader's work at start-up (a cold `sbmpc plan`).
+  if(NOT BUILD_SHARED_LIBS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_link_options(sbmpc_cli PRIVATE LINKER:--as-needed)
+  endif()
   install(TARGETS sbmpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -21,6 +21,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <span>
 #include <vector>
 
 namespace {
@@ -39,7 +40,9 @@ struct RecordingModel : Model {
 };
 struct RecordingWorld {
   const sbmpc::collision::World* world;
-  std::vector<std::pair<Vec<2>, Vec<2>>>* queries;
+  std::vector<std::pair<Vec<2>, Vec<2>>>* queries;  ///< point (a == b) and segment queries
+  std::vector<Vec<2>>* path_points;                 ///< path_free queries, one after another
+  std::vector<std::size_t>* path_ends;              ///< where each path_free query ends in path_points
   [[nodiscard]] bool point_free(const Vec<2>& p) const {
     queries->emplace_back(p, p);
     return world->point_free(p);
@@ -47,6 +50,11 @@ struct RecordingWorld {
   [[nodiscard]] bool segment_free(const Vec<2>& a, const Vec<2>& b) const {
     queries->emplace_back(a, b);
     return world->segment_free(a, b);
+  }
+  [[nodiscard]] bool path_free(std::span<const Vec<2>> points) const {  // as the planner asks the World
+    path_points->insert(path_points->end(), points.begin(), points.end());
+    path_ends->push_back(path_points->size());
+    return world->path_free(points);
   }
 };
 
@@ -150,6 +158,8 @@ void BM_PlannerOverheadTable43(benchmark::State& state) {
   double plan_time = 0.0, model_time = 0.0, query_time = 0.0;
   std::vector<std::pair<Vec<3>, Vec<2>>> calls;
   std::vector<std::pair<Vec<2>, Vec<2>>> queries;
+  std::vector<Vec<2>> path_points;
+  std::vector<std::size_t> path_ends;
   sbmpc::io::ScenarioPlanner planner;
   for (auto _ : state) {
     for (const auto& c : cases) {
@@ -159,9 +169,11 @@ void BM_PlannerOverheadTable43(benchmark::State& state) {
       plan_time += percentile(t, 0.5);
       calls.clear();
       queries.clear();
+      path_points.clear();
+      path_ends.clear();
       RecordingModel model;
       model.calls = &calls;
-      const RecordingWorld world{c.world.get(), &queries};
+      const RecordingWorld world{c.world.get(), &queries, &path_points, &path_ends};
       sbmpc::Sbmpo<RecordingModel, RecordingWorld> recorder(model, world, c.settings);
       const sbmpc::Problem<RecordingModel> pr{c.problem.start, c.problem.goal, c.problem.state_bounds,
                                               c.problem.input_bounds};
@@ -176,6 +188,8 @@ void BM_PlannerOverheadTable43(benchmark::State& state) {
       std::size_t free_count = 0;
       t0 = Clock::now();
       for (const auto& [a, b] : queries) free_count += c.world->segment_free(a, b);
+      for (std::size_t q = 0, begin = 0; q < path_ends.size(); begin = path_ends[q++])
+        free_count += c.world->path_free(std::span<const Vec<2>>(path_points.data() + begin, path_ends[q] - begin));
       benchmark::DoNotOptimize(free_count);
       query_time += std::chrono::duration<double>(Clock::now() - t0).count();
     }

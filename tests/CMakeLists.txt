@@ -28,6 +28,7 @@ sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_s
 sbmpc_add_test(test_replay_exact CORE test_replay_exact.cpp)
 sbmpc_add_test(test_models CORE test_kinematic2d.cpp)
 sbmpc_add_test(test_collision test_collision.cpp)
+sbmpc_add_test(test_path_query test_path_query.cpp)
 # The world's lazy builds raced by threads, on its own for the tsan preset (label `concurrency`).
 add_test(NAME concurrency:world-queries COMMAND test_collision "world: concurrent queries give the single-threaded answers")
 set_tests_properties(concurrency:world-queries PROPERTIES LABELS concurrency)

@@ -9,6 +9,8 @@ void UniformGrid<D>::build(const std::vector<Item>& aabbs) {
   start.clear();
   mid.clear();
   items.clear();
+  ids.clear();
+  boxes.clear();
   empty = aabbs.empty();
   if (empty) return;
   Box world;
@@ -82,8 +84,14 @@ void UniformGrid<D>::build(const std::vector<Item>& aabbs) {
   items.resize(start[total]);
   std::vector<std::uint32_t> core_fill(start.begin(), start.end() - 1);
   std::vector<std::uint32_t> rim_fill(mid);
-  for (const auto& [item, box] : aabbs)
-    for_cells(box, [&, it = item](std::size_t c, bool core) { items[core ? core_fill[c]++ : rim_fill[c]++] = it; });
+  ids.reserve(aabbs.size());
+  boxes.reserve(aabbs.size());
+  for (const auto& [item, box] : aabbs) {
+    const auto j = static_cast<std::uint32_t>(ids.size());
+    ids.push_back(item);
+    boxes.push_back(box);
+    for_cells(box, [&](std::size_t c, bool core) { items[core ? core_fill[c]++ : rim_fill[c]++] = j; });
+  }
 }
 
 template struct UniformGrid<2>;

@@ -7,7 +7,14 @@
 /// every side. A segment whose Chebyshev half-length is <= reach lies in the
 /// grown cell of its midpoint, so it needs that one list and no
 /// de-duplication; a longer one is split into such pieces, each checked
-/// exactly. Queries take the narrow phase as a callable and are forced
+/// exactly. A polyline (path_free: the integration states of a whole edge)
+/// first gathers the items whose inflated AABB meets the polyline's AABB
+/// (all items' boxes in a small world, the core lists of the cells the AABB
+/// covers in a large one); with none it is free without a narrow-phase call,
+/// otherwise each segment tests only the gathered items whose box meets the
+/// segment's AABB. Cells list items by their index in build()'s input; `ids`
+/// maps it to the caller's encoding and `boxes` holds its inflated AABB.
+/// Queries take the narrow phase as a callable and are forced
 /// inline into World's query methods (no virtual or extra calls, as when
 /// grid and narrow phase were one class); they do not allocate. Private to src/collision.
 #include <Eigen/Core>
@@ -42,7 +49,16 @@ struct UniformGrid {
   std::array<int, D> n{};
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> mid;
-  std::vector<std::uint32_t> items;
+  std::vector<std::uint32_t> items;  ///< indices into ids / boxes
+  std::vector<std::uint32_t> ids;    ///< the caller's item id, by index
+  std::vector<Box> boxes;            ///< the inflated AABB, by index
+
+  /// path_free() gathers at most this many items, and scans every item's box
+  /// (instead of the cells') in a world of at most this many; beyond either
+  /// it checks the polyline segment by segment (the same answers).
+  static constexpr std::size_t max_gathered = 64;
+  /// path_free() reads the core lists of at most this many cells.
+  static constexpr std::size_t max_path_cells = 256;
 
   /// Appends `item` with the AABB [lo_, hi_] grown by the vehicle radius r
   /// plus a small margin (so touching is never lost to rounding).
@@ -83,7 +99,7 @@ struct UniformGrid {
     }
     const std::size_t cell = cell_index(c);
     for (std::uint32_t k = start[cell], end = mid[cell]; k < end; ++k)
-      if (hit(items[k], p)) return false;
+      if (hit(ids[items[k]], p)) return false;
     return true;
   }
 
@@ -99,7 +115,7 @@ struct UniformGrid {
     }
     const std::size_t cell = cell_index(c);
     for (std::uint32_t k = start[cell], end = start[cell + 1]; k < end; ++k)
-      if (hit(items[k], a, b)) return false;
+      if (hit(ids[items[k]], a, b)) return false;
     return true;
   }
 
@@ -137,6 +153,84 @@ struct UniformGrid {
       const Vec<D> pb = (k == pieces && t1 == 1.0) ? b : Vec<D>(a + (t0 + k * step) * d);
       if (!short_segment_free(pa, pb, hit)) return false;
       pa = pb;
+    }
+    return true;
+  }
+
+  /// `box` meets the box [lo_, hi_] (both closed).
+  [[nodiscard, gnu::always_inline]] static bool overlap(const Box& box, const Vec<D>& lo_, const Vec<D>& hi_) {
+    for (int i = 0; i < D; ++i)
+      if (box.min()[i] > hi_[i] || box.max()[i] < lo_[i]) return false;
+    return true;
+  }
+
+  /// True if segment_free(p[i-1], p[i], hit) holds for every segment of the
+  /// polyline p (n >= 2 points; the same answers, see the file comment: a
+  /// narrow-phase hit lies inside the item's inflated AABB, which then meets
+  /// the polyline's AABB and the segment's).
+  template <class Hit>
+  [[nodiscard, gnu::always_inline]] bool path_free(const Vec<D>* p, std::size_t count, const Hit& hit) const {
+    if (empty || count < 2) return true;
+    Vec<D> plo = p[0], phi = p[0];
+    bool finite = p[0].allFinite();
+    for (std::size_t k = 1; k < count; ++k) {
+      plo = plo.cwiseMin(p[k]);
+      phi = phi.cwiseMax(p[k]);
+      finite = finite && p[k].allFinite();
+    }
+    if (!finite) return false;  // as segment_free
+    std::array<std::uint32_t, max_gathered> found{};
+    std::size_t n_found = 0;
+    auto per_segment = [&] {
+      for (std::size_t k = 1; k < count; ++k)
+        if (!segment_free(p[k - 1], p[k], hit)) return false;
+      return true;
+    };
+    if (boxes.size() <= max_gathered) {
+      for (std::uint32_t j = 0; j < boxes.size(); ++j)
+        if (overlap(boxes[j], plo, phi)) found[n_found++] = j;
+    } else {
+      std::array<int, D> c0{}, c1{};
+      std::size_t cells = 1;
+      for (int i = 0; i < D; ++i) {
+        const double f0 = cell_coord(plo, i), f1 = cell_coord(phi, i);
+        if (f1 < 0.0 || f0 >= static_cast<double>(n[i])) return true;  // beyond every AABB
+        c0[i] = f0 <= 0.0 ? 0 : static_cast<int>(f0);
+        c1[i] = f1 >= static_cast<double>(n[i] - 1) ? n[i] - 1 : static_cast<int>(f1);
+        cells *= static_cast<std::size_t>(c1[i] - c0[i] + 1);
+      }
+      if (cells > max_path_cells) return per_segment();
+      std::array<int, D> c = c0;
+      for (;;) {
+        const std::size_t cell = cell_index(c);
+        for (std::uint32_t k = start[cell], end = mid[cell]; k < end; ++k) {
+          const std::uint32_t j = items[k];
+          if (!overlap(boxes[j], plo, phi)) continue;
+          bool seen = false;
+          for (std::size_t q = 0; q < n_found && !seen; ++q) seen = found[q] == j;
+          if (seen) continue;
+          if (n_found == max_gathered) return per_segment();
+          found[n_found++] = j;
+        }
+        int i = 0;
+        for (; i < D; ++i) {
+          if (++c[i] <= c1[i]) break;
+          c[i] = c0[i];
+        }
+        if (i == D) break;
+      }
+    }
+    if (n_found == 0) return true;
+    for (std::size_t k = 1; k < count; ++k) {
+      const Vec<D>& a = p[k - 1];
+      const Vec<D>& b = p[k];
+      if ((b - a).cwiseAbs().maxCoeff() > 2.0 * reach) {  // long: exactly segment_free's pieces
+        if (!segment_free(a, b, hit)) return false;
+        continue;
+      }
+      const Vec<D> slo = a.cwiseMin(b), shi = a.cwiseMax(b);
+      for (std::size_t q = 0; q < n_found; ++q)
+        if (overlap(boxes[found[q]], slo, shi) && hit(ids[found[q]], a, b)) return false;
     }
     return true;
   }

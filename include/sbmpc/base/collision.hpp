@@ -9,6 +9,11 @@
 ///    integration states) touches no obstacle.
 /// Queries must be const and safe to call concurrently from several planners.
 ///
+/// A *path* checker (PathCollisionChecker) also answers for a whole polyline,
+/// `path_free(std::span<const Vec<P>> points)`, which must equal segment_free
+/// over its consecutive segments; SBMPO then checks each edge's integration
+/// states with one call (one broad-phase query per edge) instead of one per step.
+///
 /// A *timed* checker (TimedCollisionChecker) also answers at given times, for
 /// worlds whose obstacles move (section 5.2): `point_free(p, t)` and
 /// `segment_free(a, b, t0, t1)`, the vehicle moving from a at time t0 to b at
@@ -18,6 +23,7 @@
 #include <sbmpc/base/types.hpp>
 
 #include <concepts>
+#include <span>
 
 namespace sbmpc {
 
@@ -25,6 +31,11 @@ template <class C, int P>
 concept CollisionChecker = requires(const C& c, const Vec<P>& a, const Vec<P>& b) {
   { c.point_free(a) } -> std::convertible_to<bool>;
   { c.segment_free(a, b) } -> std::convertible_to<bool>;
+};
+
+template <class C, int P>
+concept PathCollisionChecker = CollisionChecker<C, P> && requires(const C& c, std::span<const Vec<P>> points) {
+  { c.path_free(points) } -> std::convertible_to<bool>;
 };
 
 template <class C, int P>

@@ -37,8 +37,12 @@
 /// files can hold it); add(const Obstacle&) forwards it to
 /// add(const Heightmap&), and obstacle() / heightmap() read it back.
 ///
-/// Layout of the implementation (src/collision/): world.cpp composes the
-/// parts and validates obstacles; broad_phase.* is the uniform grid;
+/// Layout of the implementation (src/collision/): world.cpp holds the
+/// registry, validates obstacles and answers the fast path (world_impl.hpp
+/// is World's state, entry.hpp one obstacle of the registry, scene.hpp the
+/// compiled obstacle set and its narrow phase); world_fcl.cpp answers the
+/// *_fcl queries, in an object file of its own so that a program that never
+/// calls them links no FCL code; broad_phase.* is the uniform grid;
 /// polygon.* cleans, validates and triangulates polygons; heightmap.* holds
 /// terrain validation, the per-cell fast path and the boundary mesh;
 /// fcl_reference.* is the only place that includes FCL.
@@ -55,6 +59,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sbmpc/base/collision.hpp>
 #include <sbmpc/base/types.hpp>
 #include <type_traits>
@@ -211,6 +216,14 @@ class World {
   ///         a -> b touches no obstacle (fast path, exact).
   [[nodiscard]] bool segment_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   [[nodiscard]] bool segment_free(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  /// \return true if the vehicle sphere swept along the polyline
+  ///         points[0] -> points[1] -> ... touches no obstacle: exactly the
+  ///         conjunction of segment_free over its segments (point_free for one
+  ///         point, true for none), answered with one broad-phase gathering
+  ///         for the whole polyline (SBMPO checks an edge's integration
+  ///         states with one call). Fast path, exact, allocation-free.
+  [[nodiscard]] bool path_free(std::span<const Eigen::Vector2d> points) const;
+  [[nodiscard]] bool path_free(std::span<const Eigen::Vector3d> points) const;
 
   /// Reference answers computed by FCL (fcl::collide through the broad-phase
   /// manager). The query shape is a sphere (point) or a capsule (segment)
@@ -264,5 +277,6 @@ class World {
 // sbmpc::Vec<2> / Vec<3> are these very types, so the overloads above serve both.
 static_assert(std::is_same_v<Vec<2>, Eigen::Vector2d> && std::is_same_v<Vec<3>, Eigen::Vector3d>);
 static_assert(CollisionChecker<World, 2> && CollisionChecker<World, 3>);
+static_assert(PathCollisionChecker<World, 2> && PathCollisionChecker<World, 3>);
 
 }  // namespace sbmpc::collision

@@ -30,7 +30,8 @@
 ///    number of integration steps).
 ///  - Edges leaving the state bounds, failing the model's guard, or whose
 ///    swept segment between two consecutive integration states is not
-///    collision-free are dropped (Alg. 3).
+///    collision-free are dropped (Alg. 3). A PathCollisionChecker answers for
+///    all of an edge's segments at once (one broad-phase query per edge).
 ///  - Changes of the world (obstacles added or removed) are applied with
 ///    on_world_changed(): edges near the change are re-derived and LPA*
 ///    UpdateVertex repairs g/rhs; replan() then continues the search.
@@ -75,6 +76,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -106,6 +108,9 @@ class Sbmpo {
   using Problem = sbmpc::Problem<M>;
   /// True when the checker answers at given times (moving obstacles).
   static constexpr bool timed = TimedCollisionChecker<Checker, P>;
+  /// True when an edge's swept segments are checked with one path_free() call
+  /// (PathCollisionChecker, not timed) rather than one segment_free() per step.
+  static constexpr bool by_path = !timed && PathCollisionChecker<Checker, P>;
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
   /// \param settings an empty grid_resolution takes the model's grid (default_settings(model)).
@@ -487,6 +492,7 @@ class Sbmpo {
     sampler.generate(sample_box_, samples_);
     refinements_ = 0;
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
+    if constexpr (by_path) edge_path_.resize(lanes * (path_chunk + 1));
     nodes_.clear();
     edges_.clear();
     free_edge_ = npos;
@@ -557,7 +563,7 @@ class Sbmpo {
       if (best.g > best.rhs) {
         best.g = best.rhs;
         heap_.remove(v);
-        for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex(edges_[e].to);
+        for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex_via(e);
       } else {
         best.g = infinity;
         for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex(edges_[e].to);
@@ -625,6 +631,31 @@ class Sbmpo {
     else heap_.remove(v);
   }
 
+  /// UpdateVertex of edge e's target after its source's g decreased (an
+  /// overconsistent expansion): every other term of eq. 3.6 is unchanged, so
+  /// rhs = min(rhs, g(source) + cost) without walking the in-edges; the same
+  /// rhs, best predecessor (ties keep the current one) and queue entry as
+  /// update_vertex(), to which it defers in the cases it does not cover.
+  void update_vertex_via(std::uint32_t e) {
+    const Edge& ed = edges_[e];
+    const std::uint32_t w = ed.to;
+    Node& n = nodes_[w];
+    if (w == start_id || n.stale || !ed.usable || nodes_[ed.from].stale ||
+        (n.best_in != npos && nodes_[edges_[n.best_in].from].stale)) {
+      update_vertex(w);
+      return;
+    }
+    const double val = nodes_[ed.from].g + ed.cost;
+    if (!(val < n.rhs)) return;  // rhs, best predecessor and queue entry stay as they are
+    n.rhs = val;
+    if (n.best_in != e) {
+      n.best_in = e;
+      set_state(w, ed.end, ed.t_end, ed.u);
+    }
+    if (n.g != n.rhs) heap_.push_or_update(w, key(n));
+    else heap_.remove(w);
+  }
+
   /// A node takes the state its best incoming edge reaches (Fig. 3.7 replacement).
   /// Only unexpanded nodes get here with a different state (expanded nodes'
   /// usable in-edges all end at their state), so no out-edge depends on it.
@@ -683,8 +714,9 @@ class Sbmpo {
   /// Integrate sample `s` from `x` for one control period, checking bounds, the
   /// model guard and the swept segment at every step; stop early in the goal.
   [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
-    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, t0, u)
-                                                     : rollout<Integrator::rk4>(x0, t0, u);
+    Rollout r;
+    rollouts(x0, t0, &u, 1, &r);
+    return r;
   }
   /// The input sample `s` applies from node `n`: the sample itself, or with
   /// delta-u sampling the node's input plus the sampled change, clamped to the box.
@@ -701,41 +733,125 @@ class Sbmpo {
       if (std::isfinite(problem_.input_change[i]) && a[i] != b[i]) return false;
     return true;
   }
+  /// Rollouts integrated side by side (lockstep over the integration steps):
+  /// each lane's arithmetic is exactly the one-sample rollout's, and the lanes'
+  /// independent dependency chains (the model's sincos, sqrt of the step cost)
+  /// overlap in the processor instead of running one after another.
+  static constexpr std::size_t lanes = 16;
+  static constexpr std::array<std::uint8_t, lanes> lane_ids = [] {
+    std::array<std::uint8_t, lanes> ids{};
+    for (std::size_t i = 0; i < lanes; ++i) ids[i] = static_cast<std::uint8_t>(i);
+    return ids;
+  }();
+  /// by_path: an edge's swept segments are checked path_chunk steps at a time
+  /// (bounded scratch whatever the control period; the same answers).
+  static constexpr std::uint32_t path_chunk = 64;
+  /// Integrate inputs u[0..count) (count <= lanes) from `x0` at time `t0`
+  /// for one control period each, checking bounds, the model guard and the
+  /// swept segments (per step, or with one path_free() per edge); a lane
+  /// stops early in the goal.
   template <Integrator Method>
-  [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
-    Rollout r;
+  void rollouts(const State& x0, double t0, const Input* u, std::size_t count, Rollout* out) const {
+    enum : std::uint8_t { running, failed, done };
     const double dt = settings_.integration_step;
-    State x = x0;
-    Position p = model_->position(x);
-    const Position p0 = p;
-    for (std::uint32_t k = 1; k <= steps_per_edge_; ++k) {
-      const State xn = integrate_step<Method>(*model_, x, u, dt);
-      if (!problem_.state_bounds.contains(xn)) return r;
-      if constexpr (GuardedModel<M>) {
-        if (!model_->valid(xn)) return r;
+    const Position p0 = model_->position(x0);
+    std::array<State, lanes> x;
+    std::array<Position, lanes> p;
+    std::array<std::uint8_t, lanes> status{};
+    std::array<std::uint8_t, lanes> live = lane_ids;  // the lanes still integrating
+    std::size_t n_live = count;
+    // by_path: lane i's positions since step `first_step` are edge_path_[i * (path_chunk + 1) + slot].
+    std::uint32_t first_step = 0;
+    auto path_free = [&](std::size_t i, std::uint32_t last_slot) {
+      if constexpr (by_path)
+        return last_slot == 0 ||
+               checker_->path_free(std::span<const Position>(&edge_path_[i * (path_chunk + 1)], last_slot + 1));
+      else
+        return true;
+    };
+    for (std::size_t i = 0; i < count; ++i) {
+      out[i] = Rollout{};
+      x[i] = x0;
+      p[i] = p0;
+      if constexpr (by_path) edge_path_[i * (path_chunk + 1)] = p0;
+    }
+    for (std::uint32_t k = 1; k <= steps_per_edge_ && n_live > 0; ++k) {
+      std::size_t kept = 0;
+      const std::uint32_t slot = k - first_step;
+      for (std::size_t j = 0; j < n_live; ++j) {
+        const std::size_t i = live[j];
+        Rollout& r = out[i];
+        status[i] = failed;  // until this step passes
+        const State xn = integrate_step<Method>(*model_, x[i], u[i], dt);
+        if (!problem_.state_bounds.contains(xn)) continue;
+        if constexpr (GuardedModel<M>) {
+          if (!model_->valid(xn)) continue;
+        }
+        const Position pn = model_->position(xn);
+        if constexpr (timed) {
+          if (!checker_->segment_free(p[i], pn, t0 + (k - 1) * dt, t0 + k * dt)) continue;
+        } else if constexpr (by_path) {
+          edge_path_[i * (path_chunk + 1) + slot] = pn;  // checked a chunk of steps at a time
+        } else {
+          if (!checker_->segment_free(p[i], pn)) continue;
+        }
+        r.cost += cost_.step_cost(*model_, x[i], xn, u[i], dt);
+        r.extent = std::max(r.extent, (pn - p0).squaredNorm());  // squared until the end
+        x[i] = xn;
+        p[i] = pn;
+        if (problem_.goal.contains(pn)) {
+          r.goal = true;
+          r.steps = k;
+          if constexpr (by_path) {
+            if (!path_free(i, slot)) continue;
+          }
+          status[i] = done;
+        } else {
+          status[i] = running;
+          live[kept++] = static_cast<std::uint8_t>(i);
+        }
       }
-      const Position pn = model_->position(xn);
-      if constexpr (timed) {
-        if (!checker_->segment_free(p, pn, t0 + (k - 1) * dt, t0 + k * dt)) return r;
-      } else {
-        if (!checker_->segment_free(p, pn)) return r;
-      }
-      r.cost += cost_.step_cost(*model_, x, xn, u, dt);
-      r.extent = std::max(r.extent, (pn - p0).squaredNorm());  // squared until the end
-      x = xn;
-      p = pn;
-      if (problem_.goal.contains(pn)) {
-        r.goal = true;
-        r.steps = k;
-        break;
+      n_live = kept;
+      if constexpr (by_path) {
+        if (slot == path_chunk) {  // the chunk is full: check it, keep its last point
+          kept = 0;
+          for (std::size_t j = 0; j < n_live; ++j) {
+            const std::size_t i = live[j];
+            if (!path_free(i, slot)) {
+              status[i] = failed;
+              continue;
+            }
+            edge_path_[i * (path_chunk + 1)] = edge_path_[i * (path_chunk + 1) + slot];
+            live[kept++] = static_cast<std::uint8_t>(i);
+          }
+          n_live = kept;
+          first_step = k;
+        }
       }
     }
-    if (!r.goal) r.steps = steps_per_edge_;
-    r.valid = true;
-    r.end = x;
-    r.t_end = t0 + r.steps * dt;
-    r.extent = std::sqrt(r.extent);
-    return r;
+    for (std::size_t i = 0; i < count; ++i) {
+      Rollout& r = out[i];
+      if (status[i] == running) {
+        r.steps = steps_per_edge_;
+        if constexpr (by_path) {
+          if (!path_free(i, steps_per_edge_ - first_step)) status[i] = failed;
+        }
+      }
+      if (status[i] == failed) {
+        r = Rollout{};
+        continue;
+      }
+      r.valid = true;
+      r.end = x[i];
+      r.t_end = t0 + r.steps * dt;
+      r.extent = std::sqrt(r.extent);
+    }
+  }
+  void rollouts(const State& x0, double t0, const Input* u, std::size_t count, Rollout* out) const {
+    if (settings_.integrator == Integrator::euler)
+      rollouts<Integrator::euler>(x0, t0, u, count, out);
+    else
+      rollouts<Integrator::rk4>(x0, t0, u, count, out);
   }
 
   /// Target node of a valid rollout from node v: the goal, an existing node in
@@ -770,15 +886,20 @@ class Sbmpo {
   /// rollout that leaves v's cell (Alg. 3); refine() also updates each target.
   void add_out_edges(std::uint32_t v, std::uint32_t first, bool update_targets) {
     const auto own_cell = grid_.cell_of(nodes_[v].x);
-    for (std::uint32_t s = first; s < samples_.size(); ++s) {
-      const Input u = edge_input(nodes_[v], s);
-      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
-      if (!r.valid) continue;
-      nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
-      const std::uint32_t w = target_of(r, own_cell);
-      if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
-      if (update_targets) update_vertex(w);
+    std::array<Input, lanes> u;
+    std::array<Rollout, lanes> r;
+    for (std::size_t s0 = first; s0 < samples_.size(); s0 += lanes) {
+      const std::size_t count = std::min(lanes, samples_.size() - s0);
+      for (std::size_t i = 0; i < count; ++i) u[i] = edge_input(nodes_[v], static_cast<std::uint32_t>(s0 + i));
+      rollouts(nodes_[v].x, nodes_[v].t, u.data(), count, r.data());
+      for (std::size_t i = 0; i < count; ++i) {  // in sample order, as one at a time
+        if (!r[i].valid) continue;
+        nodes_[v].reach = std::max(nodes_[v].reach, r[i].extent);
+        const std::uint32_t w = target_of(r[i], own_cell);
+        if (w == npos) continue;
+        add_edge(v, w, static_cast<std::uint32_t>(s0 + i), r[i].steps, r[i].cost, r[i].end, r[i].t_end, u[i]);
+        if (update_targets) update_vertex(w);
+      }
     }
   }
 
@@ -910,6 +1031,7 @@ class Sbmpo {
   StateGrid<S> grid_;
   std::vector<std::uint32_t> pending_;
   std::vector<std::uint32_t> path_;  ///< scratch for extract()
+  mutable std::vector<Position> edge_path_;  ///< scratch for rollouts(): the lanes' positions (by_path)
   std::vector<std::uint8_t> mark_;      ///< scratch for reroot()
   std::vector<std::uint32_t> scratch_;  ///< scratch for reroot()
   std::vector<std::uint32_t> remap_;    ///< scratch for reroot(): old node id -> new

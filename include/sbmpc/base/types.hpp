@@ -118,7 +118,9 @@ struct Goal {
   Vec<PosDim> position = Vec<PosDim>::Zero();
   double radius = 0.5;
   [[nodiscard]] bool contains(const Vec<PosDim>& p) const {
-    return (p - position).norm() <= radius;
+    const double d2 = (p - position).squaredNorm();
+    if (d2 > radius * radius * (1.0 + 1e-9)) return false;  // far outside: the same answer without the sqrt
+    return std::sqrt(d2) <= radius;                          // |p - position| <= radius, as Eigen's norm()
   }
 };
 

@@ -246,7 +246,7 @@ class Sbmpo {
         ed.from = remap[old.from];
         ed.to = remap[old.to];
         Node& target = nodes[ed.to];
-        ed.usable = !target.expanded || same_arrival(ed, target);
+        ed.usable = !target.expanded || same_arrival(ed, edge_u(old), target);  // nodes_ is still the old graph
         ed.prev_in = ed.prev_out = npos;
         ed.next_in = target.first_in;
         ed.next_out = nodes[ed.from].first_out;
@@ -396,7 +396,7 @@ class Sbmpo {
         if (e.to != v) return id + ": best in-edge does not point to it";
         if (!(e.end == n.x)) return id + ": state differs from its best in-edge's end state";
         if (timed && e.t_end != n.t) return id + ": time differs from its best in-edge's arrival time";
-        if (delta_u_ && !same_input(e.u, n.u)) return id + ": input differs from its best in-edge's input";
+        if (delta_u_ && !same_input(edge_u(e), n.u)) return id + ": input differs from its best in-edge's input";
       }
       std::vector<double> cell(static_cast<std::size_t>(S));
       for (int i = 0; i < S; ++i)
@@ -407,9 +407,7 @@ class Sbmpo {
       for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
         const Edge& ed = edges_[e];
         if (ed.from != v) return id + ": out-edge list holds an edge of another node";
-        const Input u = edge_input(n, ed.sample);
-        if (!(u == ed.u)) return id + ": out-edge " + std::to_string(e) + " does not apply its sample from the node's input";
-        const Rollout r = rollout(n.x, n.t, u);
+        const Rollout r = rollout(n.x, n.t, edge_input(n, ed.sample));
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
         if (!(r.end == ed.end) || r.steps != ed.steps || r.cost != ed.cost)
           return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
@@ -438,6 +436,8 @@ class Sbmpo {
   static constexpr std::uint32_t goal_id = 0;
   static constexpr std::uint32_t start_id = 1;
   static constexpr std::uint32_t first_real = 1;  ///< node 0 is the virtual goal
+  /// Pool capacity a new planner reserves (address space: pages are touched as the search fills them).
+  static constexpr std::size_t first_nodes = 4096, first_edges = 16384;
 
   struct Node {
     State x;
@@ -462,7 +462,9 @@ class Sbmpo {
     bool usable = true;        ///< takes part in rhs: target unexpanded, or end == target state
     State end = State::Zero(); ///< exact state reached
     double t_end = 0.0;        ///< time it is reached (source time + steps * integration_step)
-    Input u = Input::Zero();   ///< input applied for the whole edge
+    // The input it applies for its whole duration is not stored: it is edge_input(source, sample),
+    // the source's input being the one the edge was integrated from (an expanded node whose state
+    // or input changes loses its out-edges), see edge_u().
   };
   /// Outcome of integrating one sample from a state (Alg. 3 lines 3-9).
   struct Rollout {
@@ -495,6 +497,13 @@ class Sbmpo {
     if constexpr (by_path) edge_path_.resize(lanes * (path_chunk + 1));
     nodes_.clear();
     edges_.clear();
+    // A new planner makes room for a typical search at once: growing the pools by doubling
+    // would take a fresh buffer, and its page faults, at every doubling (a cold first plan).
+    if (nodes_.capacity() < first_nodes &&
+        first_nodes * sizeof(Node) + first_edges * sizeof(Edge) <= settings_.max_graph_bytes / 4) {
+      nodes_.reserve(first_nodes);
+      edges_.reserve(first_edges);
+    }
     free_edge_ = npos;
     heap_.clear();
     grid_.clear();
@@ -516,7 +525,7 @@ class Sbmpo {
     grid_.find_or_insert(grid_.cell_of(start.x), start_id);
     if (problem_.goal.contains(model_->position(start.x))) {
       // Start already in the goal region: the empty plan.
-      add_edge(start_id, goal_id, 0, 0, 0.0, start.x, start.t, start.u);
+      add_edge(start_id, goal_id, 0, 0, 0.0, start.x, start.t);
       update_vertex(goal_id);
     }
     update_vertex(start_id);
@@ -624,7 +633,7 @@ class Sbmpo {
       n.rhs = rhs;
       if (best != n.best_in) {
         n.best_in = best;
-        if (best != npos) set_state(v, edges_[best].end, edges_[best].t_end, edges_[best].u);
+        if (best != npos) set_state(v, edges_[best].end, edges_[best].t_end, edge_u(edges_[best]));
       }
     }
     if (n.g != n.rhs) heap_.push_or_update(v, key(n));
@@ -650,7 +659,7 @@ class Sbmpo {
     n.rhs = val;
     if (n.best_in != e) {
       n.best_in = e;
-      set_state(w, ed.end, ed.t_end, ed.u);
+      set_state(w, ed.end, ed.t_end, edge_u(ed));
     }
     if (n.g != n.rhs) heap_.push_or_update(w, key(n));
     else heap_.remove(w);
@@ -897,7 +906,7 @@ class Sbmpo {
         nodes_[v].reach = std::max(nodes_[v].reach, r[i].extent);
         const std::uint32_t w = target_of(r[i], own_cell);
         if (w == npos) continue;
-        add_edge(v, w, static_cast<std::uint32_t>(s0 + i), r[i].steps, r[i].cost, r[i].end, r[i].t_end, u[i]);
+        add_edge(v, w, static_cast<std::uint32_t>(s0 + i), r[i].steps, r[i].cost, r[i].end, r[i].t_end);
         if (update_targets) update_vertex(w);
       }
     }
@@ -925,7 +934,7 @@ class Sbmpo {
       if (!r.valid) continue;
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end, u);
+      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end);
       update_vertex(w);
     }
   }
@@ -933,12 +942,16 @@ class Sbmpo {
   // --- edge pool ---------------------------------------------------------------
   /// An edge reaches node n exactly: its state (and, with a timed checker, its
   /// time; with delta-u sampling, with the node's input, on which its out-edges depend).
-  [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) const {
-    return e.end == n.x && (!timed || e.t_end == n.t) && (!delta_u_ || same_input(e.u, n.u));
+  [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) const { return same_arrival(e, edge_u(e), n); }
+  /// The same for an edge that applies input `u`.
+  [[nodiscard]] bool same_arrival(const Edge& e, const Input& u, const Node& n) const {
+    return e.end == n.x && (!timed || e.t_end == n.t) && (!delta_u_ || same_input(u, n.u));
   }
+  /// The input edge e applies: its sample from its source's input (see Edge).
+  [[nodiscard]] Input edge_u(const Edge& e) const { return edge_input(nodes_[e.from], e.sample); }
 
   void add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
-                const State& end, double t_end, const Input& u) {
+                const State& end, double t_end) {
     std::uint32_t e;
     if (free_edge_ != npos) {
       e = free_edge_;
@@ -950,7 +963,7 @@ class Sbmpo {
     Edge& ed = edges_[e];
     const Node& target = nodes_[to];
     ed = Edge{from, to, sample, steps, cost, npos, target.first_in, npos, nodes_[from].first_out,
-              true, end, t_end, u};
+              true, end, t_end};
     ed.usable = !target.expanded || same_arrival(ed, target);
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
@@ -1001,7 +1014,7 @@ class Sbmpo {
       const Edge& ed = edges_[*it];
       if (ed.steps == 0) continue;  // start inside the goal region
       const double duration = ed.steps * settings_.integration_step;
-      out.controls.push_back({t, duration, ed.u});
+      out.controls.push_back({t, duration, edge_u(ed)});
       out.node_states.push_back(ed.to == goal_id ? ed.end : nodes_[ed.to].x);  // the goal: its entry state
       t += duration;
     }

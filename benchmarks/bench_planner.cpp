@@ -101,10 +101,10 @@ const Family& table_4_4() {
 
 using sbmpc_bench::percentile;
 
-/// Every iteration plans all 100 scenarios once (one io::ScenarioPlanner rebound
-/// to each, as `sbmpc batch` does per thread).
-void BM_PlanTable43(benchmark::State& state) {
-  const auto& cases = table_4_3();
+/// Every iteration plans all the scenarios once (one io::ScenarioPlanner rebound
+/// to each, as `sbmpc batch` does per thread); on_plan(i, plan) sees each plan.
+template <class OnPlan>
+sbmpc_bench::FamilyTimes plan_each(benchmark::State& state, const std::vector<Case>& cases, OnPlan&& on_plan) {
   sbmpc_bench::FamilyTimes times(cases.size());
   sbmpc::io::ScenarioPlanner planner;
   for (auto _ : state) {
@@ -112,9 +112,14 @@ void BM_PlanTable43(benchmark::State& state) {
       const auto plan = planner.plan_plan(cases[i]);
       benchmark::DoNotOptimize(plan.cost);
       times.add(i, plan);
+      on_plan(i, plan);
     }
   }
-  times.report(state);
+  return times;
+}
+
+void BM_PlanTable43(benchmark::State& state) {
+  plan_each(state, table_4_3(), [](std::size_t, const auto&) {}).report(state);
 }
 BENCHMARK(BM_PlanTable43)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -126,17 +131,9 @@ BENCHMARK(BM_PlanTable43)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 /// runs a fixed 3 iterations: each file's figure is its median of 3 plans.
 void BM_PlanTable44(benchmark::State& state) {
   const auto& [cases, names] = table_4_4();
-  sbmpc_bench::FamilyTimes times(cases.size());
   std::vector<std::size_t> refined(cases.size(), 0);  // plans of each file that refined
-  sbmpc::io::ScenarioPlanner planner;
-  for (auto _ : state) {
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      const auto plan = planner.plan_plan(cases[i]);
-      benchmark::DoNotOptimize(plan.cost);
-      times.add(i, plan);
-      refined[i] += plan.refinements > 0 ? 1 : 0;
-    }
-  }
+  const auto times =
+      plan_each(state, cases, [&](std::size_t i, const auto& plan) { refined[i] += plan.refinements > 0 ? 1 : 0; });
   times.report(state);
   const std::vector<double> medians = times.medians();
   const std::vector<std::size_t> hard = times.slowest(2);

@@ -248,8 +248,8 @@ void same_plans(const std::filesystem::path& dir, std::size_t files, double inte
 TEST_CASE("SBMPO plans the same with edges checked by path or per step", "[search][collision][path]") {
   const std::filesystem::path data = SBMPC_DATA_DIR "/scenarios";
   std::size_t successes = 0;
-  same_plans<sbmpc::models::Kinematic2D>(data / "table-4.3", 25, -1.0, successes);  // 10 steps per edge
-  same_plans<sbmpc::models::Kinematic2D>(data / "table-4.3", 5, 0.01, successes);   // 100: two chunks
+  same_plans<sbmpc::models::Kinematic2D>(data / "table-4.3", 25, -1.0, successes);  // 10 steps per edge: chunks 4 + 6
+  same_plans<sbmpc::models::Kinematic2D>(data / "table-4.3", 5, 0.01, successes);   // 100: 4 + 8 + 16 + 32 + 40
   same_plans<sbmpc::models::Kinematic3D>(data / "sec-4.2.4", 10, -1.0, successes);
   same_plans<sbmpc::models::Kinematic3D>(data / "terrain", 2, -1.0, successes);
   CHECK(successes >= 30);

@@ -11,8 +11,9 @@
 ///
 /// A *path* checker (PathCollisionChecker) also answers for a whole polyline,
 /// `path_free(std::span<const Vec<P>> points)`, which must equal segment_free
-/// over its consecutive segments; SBMPO then checks each edge's integration
-/// states with one call (one broad-phase query per edge) instead of one per step.
+/// over its consecutive segments; SBMPO then checks an edge's integration
+/// states a chunk at a time (4 steps, then 8, ... up to 64) instead of one
+/// query per step.
 ///
 /// A *timed* checker (TimedCollisionChecker) also answers at given times, for
 /// worlds whose obstacles move (section 5.2): `point_free(p, t)` and

@@ -31,7 +31,7 @@
 ///  - Edges leaving the state bounds, failing the model's guard, or whose
 ///    swept segment between two consecutive integration states is not
 ///    collision-free are dropped (Alg. 3). A PathCollisionChecker answers for
-///    all of an edge's segments at once (one broad-phase query per edge).
+///    a chunk of an edge's segments at once (one broad-phase query per chunk).
 ///  - Changes of the world (obstacles added or removed) are applied with
 ///    on_world_changed(): edges near the change are re-derived and LPA*
 ///    UpdateVertex repairs g/rhs; replan() then continues the search.
@@ -752,9 +752,12 @@ class Sbmpo {
     for (std::size_t i = 0; i < lanes; ++i) ids[i] = static_cast<std::uint8_t>(i);
     return ids;
   }();
-  /// by_path: an edge's swept segments are checked path_chunk steps at a time
-  /// (bounded scratch whatever the control period; the same answers).
-  static constexpr std::uint32_t path_chunk = 64;
+  /// by_path: an edge's swept segments are checked a chunk of steps at a time,
+  /// first_path_chunk steps first, then chunks twice as long up to path_chunk:
+  /// a blocked edge stops integrating soon after the obstacle (a costly model
+  /// wastes few steps), a long free edge costs few queries, and the scratch is
+  /// bounded whatever the control period. The same answers as per-step checks.
+  static constexpr std::uint32_t first_path_chunk = 4, path_chunk = 64;
   /// Integrate inputs u[0..count) (count <= lanes) from `x0` at time `t0`
   /// for one control period each, checking bounds, the model guard and the
   /// swept segments (per step, or with one path_free() per edge); a lane
@@ -771,6 +774,7 @@ class Sbmpo {
     std::size_t n_live = count;
     // by_path: lane i's positions since step `first_step` are edge_path_[i * (path_chunk + 1) + slot].
     std::uint32_t first_step = 0;
+    std::uint32_t chunk = first_path_chunk;
     auto path_free = [&](std::size_t i, std::uint32_t last_slot) {
       if constexpr (by_path)
         return last_slot == 0 ||
@@ -822,7 +826,7 @@ class Sbmpo {
       }
       n_live = kept;
       if constexpr (by_path) {
-        if (slot == path_chunk) {  // the chunk is full: check it, keep its last point
+        if (slot == chunk) {  // the chunk is full: check it, keep its last point
           kept = 0;
           for (std::size_t j = 0; j < n_live; ++j) {
             const std::size_t i = live[j];
@@ -835,6 +839,7 @@ class Sbmpo {
           }
           n_live = kept;
           first_step = k;
+          chunk = std::min(2 * chunk, path_chunk);
         }
       }
     }

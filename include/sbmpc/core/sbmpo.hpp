@@ -743,9 +743,10 @@ class Sbmpo {
     return true;
   }
   /// Rollouts integrated side by side (lockstep over the integration steps):
-  /// each lane's arithmetic is exactly the one-sample rollout's, and the lanes'
-  /// independent dependency chains (the model's sincos, sqrt of the step cost)
-  /// overlap in the processor instead of running one after another.
+  /// each lane's arithmetic is exactly the one-sample rollout's; the lanes
+  /// share the path-chunk checks below. (Measured on Table 4.3, the lockstep
+  /// alone did not make the rollouts faster: their independent sincos chains
+  /// did not overlap measurably.)
   static constexpr std::size_t lanes = 16;
   static constexpr std::array<std::uint8_t, lanes> lane_ids = [] {
     std::array<std::uint8_t, lanes> ids{};

@@ -8,7 +8,11 @@
 /// Design (how plans stay executable):
 ///  - Every node holds the exact continuous state reached by integrating its
 ///    best predecessor's state with the edge's input; states are never
-///    snapped to cell centres. Each edge stores the exact end state it reaches.
+///    snapped to cell centres. An edge stores a 64-bit hash of the exact end
+///    state it reaches, not the state: when a node takes an edge's state, the
+///    edge is re-integrated from its source (the same steps, bit for bit; the
+///    expansion that made the edge hands its end states over directly). The
+///    model must therefore not change while the planner keeps a graph.
 ///  - Invariant: every stored edge was integrated from the *current* state of
 ///    its source node, and a node's state is the end state of its best
 ///    incoming edge. Following best predecessors from the goal therefore
@@ -54,8 +58,8 @@
 ///  - Delta-u sampling (Problem::input_change finite, sec. 5.2 / Fig. 5.3b):
 ///    the B samples are input *changes* on those coordinates; every node also holds the input of its best
 ///    in-edge (the start: Problem::start_input) and an edge from node v applies
-///    u = clamp(u_v + delta_s, sampling box) for its whole duration. Each edge
-///    stores the input it applied, so out-edges depend on the node's input as
+///    u = clamp(u_v + delta_s, sampling box) for its whole duration (re-derived
+///    from its sample and its source's input), so out-edges depend on the node's input as
 ///    well as its state: an expanded node's usable in-edges must reach its
 ///    state *and* arrive with its input (same_arrival), a replacement changes
 ///    both, and reroot() keeps them. The grid still keeps one node per state
@@ -77,6 +81,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -246,7 +251,7 @@ class Sbmpo {
         ed.from = remap[old.from];
         ed.to = remap[old.to];
         Node& target = nodes[ed.to];
-        ed.usable = !target.expanded || same_arrival(ed, edge_u(old), target);  // nodes_ is still the old graph
+        ed.usable = !target.expanded || same_arrival(old, target);  // nodes_ is still the old graph
         ed.prev_in = ed.prev_out = npos;
         ed.next_in = target.first_in;
         ed.next_out = nodes[ed.from].first_out;
@@ -351,6 +356,7 @@ class Sbmpo {
     std::size_t state_changes = 0;  ///< nodes that took a new state from a new best predecessor
     std::size_t edges_removed = 0;  ///< out-edges dropped because their source's state changed
     std::size_t dormant_woken = 0;  ///< dormant in-edges made usable again when their target was invalidated
+    std::size_t end_replays = 0;    ///< edges re-integrated for their end state (an edge stores only its hash)
   };
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
@@ -382,7 +388,9 @@ class Sbmpo {
   /// cell, with cells recomputed from the states as floor(x_i * (1 / r_i)) (the
   /// grid's definition, see StateGrid::cell_of) and counted in a std::set
   /// against the grid's own table; (4) every node's rhs is eq. 3.6 recomputed
-  /// over its usable in-edges, and an unexpanded node has no dormant in-edge.
+  /// over its usable in-edges, an unexpanded node has no dormant in-edge, and
+  /// an expanded node's in-edges are usable exactly when, re-integrated, they
+  /// reach its state (at its time, with its input).
   /// O(nodes * B) re-integrations: tests only.
   [[nodiscard]] std::string check_invariants() const {
     if (nodes_.empty()) return {};
@@ -394,8 +402,8 @@ class Sbmpo {
       if (n.best_in != npos) {
         const Edge& e = edges_[n.best_in];
         if (e.to != v) return id + ": best in-edge does not point to it";
-        if (!(e.end == n.x)) return id + ": state differs from its best in-edge's end state";
-        if (timed && e.t_end != n.t) return id + ": time differs from its best in-edge's arrival time";
+        if (!(replay_end(e) == n.x)) return id + ": state differs from its best in-edge's end state";
+        if (timed && edge_t_end(e) != n.t) return id + ": time differs from its best in-edge's arrival time";
         if (delta_u_ && !same_input(edge_u(e), n.u)) return id + ": input differs from its best in-edge's input";
       }
       std::vector<double> cell(static_cast<std::size_t>(S));
@@ -409,7 +417,7 @@ class Sbmpo {
         if (ed.from != v) return id + ": out-edge list holds an edge of another node";
         const Rollout r = rollout(n.x, n.t, edge_input(n, ed.sample));
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
-        if (!(r.end == ed.end) || r.steps != ed.steps || r.cost != ed.cost)
+        if (state_hash(r.end) != ed.end_hash || r.steps != ed.steps || r.cost != ed.cost)
           return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
       }
     }
@@ -424,6 +432,13 @@ class Sbmpo {
       for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
         const Edge& ed = edges_[e];
         if (!n.expanded && !ed.usable) return id + ": unexpanded but in-edge " + std::to_string(e) + " is dormant";
+        if (n.expanded && !nodes_[ed.from].stale) {
+          const bool reaches = replay_end(ed) == n.x && (!timed || edge_t_end(ed) == n.t) &&
+                               (!delta_u_ || same_input(edge_u(ed), n.u));
+          if (reaches != static_cast<bool>(ed.usable))
+            return id + ": in-edge " + std::to_string(e) + (reaches ? " reaches its state but is dormant"
+                                                                    : " is usable but does not reach its state");
+        }
         if (ed.usable && !nodes_[ed.from].stale) rhs = std::min(rhs, nodes_[ed.from].g + ed.cost);
       }
       if (rhs != n.rhs) return id + ": rhs differs from eq. 3.6 over its usable in-edges";
@@ -453,18 +468,25 @@ class Sbmpo {
     bool expanded = false;           ///< out-edges generated from the current state
     bool stale = false;              ///< lost its best in-edge while expanded; awaiting invalidation
   };
+  /// 48 bytes whatever the model. What an edge does not store is re-derived
+  /// from its source, whose state, time and input are the ones it was
+  /// integrated from (an expanded node whose state, time or input changes
+  /// loses its out-edges): its input edge_u() = edge_input(source, sample),
+  /// its end state edge_end() by re-integration, its arrival time
+  /// edge_t_end() = source time + steps * integration_step.
   struct Edge {
     std::uint32_t from = npos, to = npos;
-    std::uint32_t sample = 0;  ///< index into samples_
-    std::uint32_t steps = 0;   ///< integration steps (fewer than per-edge when it ends in the goal)
-    double cost = 0.0;
+    std::uint32_t sample = 0;          ///< index into samples_
+    std::uint32_t steps : 31 = 0;      ///< integration steps (fewer than per-edge when it ends in the goal)
+    std::uint32_t usable : 1 = 1;      ///< takes part in rhs: target unexpanded, or end == target state
     std::uint32_t prev_in = npos, next_in = npos, prev_out = npos, next_out = npos;
-    bool usable = true;        ///< takes part in rhs: target unexpanded, or end == target state
-    State end = State::Zero(); ///< exact state reached
-    double t_end = 0.0;        ///< time it is reached (source time + steps * integration_step)
-    // The input it applies for its whole duration is not stored: it is edge_input(source, sample),
-    // the source's input being the one the edge was integrated from (an expanded node whose state
-    // or input changes loses its out-edges), see edge_u().
+    double cost = 0.0;
+    std::uint64_t end_hash = 0;        ///< state_hash() of the exact state reached
+  };
+  /// An end state handed over by the expansion that integrated it (see fresh_).
+  struct FreshEnd {
+    std::uint32_t edge;
+    State end;
   };
   /// Outcome of integrating one sample from a state (Alg. 3 lines 3-9).
   struct Rollout {
@@ -525,7 +547,7 @@ class Sbmpo {
     grid_.find_or_insert(grid_.cell_of(start.x), start_id);
     if (problem_.goal.contains(model_->position(start.x))) {
       // Start already in the goal region: the empty plan.
-      add_edge(start_id, goal_id, 0, 0, 0.0, start.x, start.t);
+      add_edge(start_id, goal_id, 0, 0, 0.0, start.x);
       update_vertex(goal_id);
     }
     update_vertex(start_id);
@@ -572,12 +594,18 @@ class Sbmpo {
       if (best.g > best.rhs) {
         best.g = best.rhs;
         heap_.remove(v);
-        for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex_via(e);
+        // The out-edges in list order are fresh_ backwards when v was just expanded.
+        for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) {
+          const bool handed = !fresh_.empty() && fresh_.back().edge == e;
+          update_vertex_via(e, handed ? &fresh_.back().end : nullptr);
+          if (handed) fresh_.pop_back();
+        }
       } else {
         best.g = infinity;
         for (std::uint32_t e = best.first_out; e != npos; e = edges_[e].next_out) update_vertex(edges_[e].to);
         update_vertex(v);
       }
+      fresh_.clear();
       drain_pending();
     }
     return std::isfinite(nodes_[goal_id].g) ? PlanStatus::success : PlanStatus::no_path;
@@ -611,7 +639,8 @@ class Sbmpo {
   }
 
   /// UpdateVertex of LPA*: recompute rhs (eq. 3.6) and the node's queue membership.
-  void update_vertex(std::uint32_t v) {
+  /// `fresh` (optional) is the end state of edge `fresh_edge`, just integrated.
+  void update_vertex(std::uint32_t v, std::uint32_t fresh_edge = npos, const State* fresh = nullptr) {
     Node& n = nodes_[v];
     if (n.stale) return;  // drain_pending() updates it after the invalidation
     if (v != start_id) {
@@ -633,7 +662,7 @@ class Sbmpo {
       n.rhs = rhs;
       if (best != n.best_in) {
         n.best_in = best;
-        if (best != npos) set_state(v, edges_[best].end, edges_[best].t_end, edge_u(edges_[best]));
+        if (best != npos) take_state(v, best, best == fresh_edge ? fresh : nullptr);
       }
     }
     if (n.g != n.rhs) heap_.push_or_update(v, key(n));
@@ -645,13 +674,14 @@ class Sbmpo {
   /// rhs = min(rhs, g(source) + cost) without walking the in-edges; the same
   /// rhs, best predecessor (ties keep the current one) and queue entry as
   /// update_vertex(), to which it defers in the cases it does not cover.
-  void update_vertex_via(std::uint32_t e) {
+  /// `fresh` (optional) is e's end state, just integrated.
+  void update_vertex_via(std::uint32_t e, const State* fresh = nullptr) {
     const Edge& ed = edges_[e];
     const std::uint32_t w = ed.to;
     Node& n = nodes_[w];
     if (w == start_id || n.stale || !ed.usable || nodes_[ed.from].stale ||
         (n.best_in != npos && nodes_[edges_[n.best_in].from].stale)) {
-      update_vertex(w);
+      update_vertex(w, e, fresh);
       return;
     }
     const double val = nodes_[ed.from].g + ed.cost;
@@ -659,12 +689,19 @@ class Sbmpo {
     n.rhs = val;
     if (n.best_in != e) {
       n.best_in = e;
-      set_state(w, ed.end, ed.t_end, edge_u(ed));
+      take_state(w, e, fresh);
     }
     if (n.g != n.rhs) heap_.push_or_update(w, key(n));
     else heap_.remove(w);
   }
 
+  /// Node v takes the state, time and input of its new best in-edge e (its
+  /// end state `fresh` when the caller has it, else re-integrated).
+  void take_state(std::uint32_t v, std::uint32_t e, const State* fresh) {
+    const Edge& ed = edges_[e];
+    if (fresh) set_state(v, *fresh, edge_t_end(ed), edge_u(ed));
+    else set_state(v, edge_end(ed), edge_t_end(ed), edge_u(ed));
+  }
   /// A node takes the state its best incoming edge reaches (Fig. 3.7 replacement).
   /// Only unexpanded nodes get here with a different state (expanded nodes'
   /// usable in-edges all end at their state), so no out-edge depends on it.
@@ -899,8 +936,10 @@ class Sbmpo {
 
   /// Integrate samples [first, end) from node v's state and add an edge per valid
   /// rollout that leaves v's cell (Alg. 3); refine() also updates each target.
+  /// The end states of the added edges are left in fresh_ (in order).
   void add_out_edges(std::uint32_t v, std::uint32_t first, bool update_targets) {
     const auto own_cell = grid_.cell_of(nodes_[v].x);
+    fresh_.clear();
     std::array<Input, lanes> u;
     std::array<Rollout, lanes> r;
     for (std::size_t s0 = first; s0 < samples_.size(); s0 += lanes) {
@@ -912,8 +951,9 @@ class Sbmpo {
         nodes_[v].reach = std::max(nodes_[v].reach, r[i].extent);
         const std::uint32_t w = target_of(r[i], own_cell);
         if (w == npos) continue;
-        add_edge(v, w, static_cast<std::uint32_t>(s0 + i), r[i].steps, r[i].cost, r[i].end, r[i].t_end);
-        if (update_targets) update_vertex(w);
+        const std::uint32_t e = add_edge(v, w, static_cast<std::uint32_t>(s0 + i), r[i].steps, r[i].cost, r[i].end);
+        if (update_targets) update_vertex(w, e, &r[i].end);
+        else fresh_.push_back({e, r[i].end});
       }
     }
   }
@@ -940,24 +980,63 @@ class Sbmpo {
       if (!r.valid) continue;
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
-      add_edge(v, w, s, r.steps, r.cost, r.end, r.t_end);
-      update_vertex(w);
+      const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
+      update_vertex(w, e, &r.end);
     }
   }
 
   // --- edge pool ---------------------------------------------------------------
   /// An edge reaches node n exactly: its state (and, with a timed checker, its
   /// time; with delta-u sampling, with the node's input, on which its out-edges depend).
-  [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) const { return same_arrival(e, edge_u(e), n); }
-  /// The same for an edge that applies input `u`.
-  [[nodiscard]] bool same_arrival(const Edge& e, const Input& u, const Node& n) const {
-    return e.end == n.x && (!timed || e.t_end == n.t) && (!delta_u_ || same_input(u, n.u));
+  /// Edge e (of the graph in nodes_) must be an edge whose source is not stale.
+  [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) {
+    if (e.end_hash != state_hash(n.x) || (timed && edge_t_end(e) != n.t) ||
+        (delta_u_ && !same_input(edge_u(e), n.u)))
+      return false;
+    return edge_end(e) == n.x;  // the hashes agree: confirm exactly
+  }
+  /// The same for a new edge whose end state `end` and arrival time `t_end` are known.
+  [[nodiscard]] bool same_arrival(const State& end, double t_end, const Input& u, const Node& n) const {
+    return end == n.x && (!timed || t_end == n.t) && (!delta_u_ || same_input(u, n.u));
   }
   /// The input edge e applies: its sample from its source's input (see Edge).
   [[nodiscard]] Input edge_u(const Edge& e) const { return edge_input(nodes_[e.from], e.sample); }
+  /// The time edge e reaches its end: exactly the rollout's t0 + steps * integration_step.
+  [[nodiscard]] double edge_t_end(const Edge& e) const {
+    return nodes_[e.from].t + e.steps * settings_.integration_step;
+  }
+  /// The exact end state of edge e, re-integrated from its source's state with
+  /// its input: the rollout's integration steps, bit for bit (counted in Stats).
+  [[nodiscard]] State edge_end(const Edge& e) {
+    ++stats_.end_replays;
+    return replay_end(e);
+  }
+  [[nodiscard]] State replay_end(const Edge& e) const {
+    const Node& source = nodes_[e.from];
+    const Input u = edge_input(source, e.sample);
+    const double dt = settings_.integration_step;
+    State x = source.x;
+    const std::uint32_t steps = e.steps;
+    if (settings_.integrator == Integrator::euler)
+      for (std::uint32_t k = 0; k < steps; ++k) x = integrate_step<Integrator::euler>(*model_, x, u, dt);
+    else
+      for (std::uint32_t k = 0; k < steps; ++k) x = integrate_step<Integrator::rk4>(*model_, x, u, dt);
+    return x;
+  }
+  /// A 64-bit hash of a state's values (+0 and -0 alike, as State::operator== has them).
+  [[nodiscard]] static std::uint64_t state_hash(const State& x) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+    for (int i = 0; i < S; ++i) {
+      const double v = x[i] == 0.0 ? 0.0 : x[i];
+      h = (h ^ std::bit_cast<std::uint64_t>(v)) * 0xbf58476d1ce4e5b9ULL;
+      h ^= h >> 31;
+    }
+    return h;
+  }
 
-  void add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
-                const State& end, double t_end) {
+  /// Add the edge from `from` to `to` that applies `sample` and reaches `end` (exact) after `steps`.
+  std::uint32_t add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
+                         const State& end) {
     std::uint32_t e;
     if (free_edge_ != npos) {
       e = free_edge_;
@@ -968,13 +1047,21 @@ class Sbmpo {
     }
     Edge& ed = edges_[e];
     const Node& target = nodes_[to];
-    ed = Edge{from, to, sample, steps, cost, npos, target.first_in, npos, nodes_[from].first_out,
-              true, end, t_end};
-    ed.usable = !target.expanded || same_arrival(ed, target);
+    ed = Edge{};
+    ed.from = from;
+    ed.to = to;
+    ed.sample = sample;
+    ed.steps = steps & 0x7fffffffU;  // < 2^31: validate() bounds the steps per expansion
+    ed.next_in = target.first_in;
+    ed.next_out = nodes_[from].first_out;
+    ed.cost = cost;
+    ed.end_hash = state_hash(end);
+    ed.usable = !target.expanded || same_arrival(end, edge_t_end(ed), edge_u(ed), target);
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
     if (ed.next_out != npos) edges_[ed.next_out].prev_out = e;
     nodes_[from].first_out = e;
+    return e;
   }
   void unlink_in(std::uint32_t e) {
     Edge& ed = edges_[e];
@@ -1021,7 +1108,7 @@ class Sbmpo {
       if (ed.steps == 0) continue;  // start inside the goal region
       const double duration = ed.steps * settings_.integration_step;
       out.controls.push_back({t, duration, edge_u(ed)});
-      out.node_states.push_back(ed.to == goal_id ? ed.end : nodes_[ed.to].x);  // the goal: its entry state
+      out.node_states.push_back(ed.to == goal_id ? edge_end(ed) : nodes_[ed.to].x);  // the goal: its entry state
       t += duration;
     }
     out.cost = nodes_[goal_id].g;
@@ -1049,6 +1136,7 @@ class Sbmpo {
   IndexedHeap heap_;
   StateGrid<S> grid_;
   std::vector<std::uint32_t> pending_;
+  std::vector<FreshEnd> fresh_;  ///< end states of the expansion's new out-edges (add_out_edges)
   std::vector<std::uint32_t> path_;  ///< scratch for extract()
   mutable std::vector<Position> edge_path_;  ///< scratch for rollouts(): the lanes' positions (by_path)
   std::vector<std::uint8_t> mark_;      ///< scratch for reroot()

@@ -21,6 +21,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <ostream>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/base/types.hpp>
@@ -50,8 +51,9 @@ namespace sbmpc::examples {
 
 /// Linearly interpolated quantile q in [0, 1] of a sample (0 when empty);
 /// quantile(v, 0.5) == median(v).
-[[nodiscard]] inline double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
+[[nodiscard]] inline double quantile(std::span<const double> sample, double q) {
+  if (sample.empty()) return 0.0;
+  std::vector<double> v(sample.begin(), sample.end());
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
   const auto i = static_cast<std::size_t>(pos);

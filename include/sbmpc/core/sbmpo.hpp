@@ -516,7 +516,7 @@ class Sbmpo {
     sampler.generate(sample_box_, samples_);
     refinements_ = 0;
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
-    if constexpr (by_path) edge_path_.resize(lanes * (path_chunk + 1));
+    if constexpr (by_path) edge_path_.resize(path_chunk + 1);
     nodes_.clear();
     edges_.clear();
     // A new planner makes room for a typical search at once: growing the pools by doubling
@@ -757,13 +757,6 @@ class Sbmpo {
   }
 
   // --- Algorithm 3 -----------------------------------------------------------
-  /// Integrate sample `s` from `x` for one control period, checking bounds, the
-  /// model guard and the swept segment at every step; stop early in the goal.
-  [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
-    Rollout r;
-    rollouts(x0, t0, &u, 1, &r);
-    return r;
-  }
   /// The input sample `s` applies from node `n`: the sample itself, or with
   /// delta-u sampling the node's input plus the sampled change, clamped to the box.
   [[nodiscard]] Input edge_input(const Node& n, std::uint32_t s) const {
@@ -779,131 +772,75 @@ class Sbmpo {
       if (std::isfinite(problem_.input_change[i]) && a[i] != b[i]) return false;
     return true;
   }
-  /// Rollouts integrated side by side (lockstep over the integration steps):
-  /// each lane's arithmetic is exactly the one-sample rollout's; the lanes
-  /// share the path-chunk checks below. (Measured on Table 4.3, the lockstep
-  /// alone did not make the rollouts faster: their independent sincos chains
-  /// did not overlap measurably.)
-  static constexpr std::size_t lanes = 16;
-  static constexpr std::array<std::uint8_t, lanes> lane_ids = [] {
-    std::array<std::uint8_t, lanes> ids{};
-    for (std::size_t i = 0; i < lanes; ++i) ids[i] = static_cast<std::uint8_t>(i);
-    return ids;
-  }();
   /// by_path: an edge's swept segments are checked a chunk of steps at a time,
   /// first_path_chunk steps first, then chunks twice as long up to path_chunk:
   /// a blocked edge stops integrating soon after the obstacle (a costly model
   /// wastes few steps), a long free edge costs few queries, and the scratch is
   /// bounded whatever the control period. The same answers as per-step checks.
   static constexpr std::uint32_t first_path_chunk = 4, path_chunk = 64;
-  /// Integrate inputs u[0..count) (count <= lanes) from `x0` at time `t0`
-  /// for one control period each, checking bounds, the model guard and the
-  /// swept segments (per step, or with one path_free() per edge); a lane
-  /// stops early in the goal.
+  /// Integrate input `u` from `x0` at time `t0` for one control period
+  /// (Alg. 3 lines 3-9), checking bounds, the model guard and the swept
+  /// segments (per step, or by_path one path_free() per chunk of steps);
+  /// stop early in the goal.
+  [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
+    return settings_.integrator == Integrator::euler ? rollout<Integrator::euler>(x0, t0, u)
+                                                     : rollout<Integrator::rk4>(x0, t0, u);
+  }
   template <Integrator Method>
-  void rollouts(const State& x0, double t0, const Input* u, std::size_t count, Rollout* out) const {
-    enum : std::uint8_t { running, failed, done };
+  [[nodiscard]] Rollout rollout(const State& x0, double t0, const Input& u) const {
     const double dt = settings_.integration_step;
     const Position p0 = model_->position(x0);
-    std::array<State, lanes> x;
-    std::array<Position, lanes> p;
-    std::array<std::uint8_t, lanes> status{};
-    std::array<std::uint8_t, lanes> live = lane_ids;  // the lanes still integrating
-    std::size_t n_live = count;
-    // by_path: lane i's positions since step `first_step` are edge_path_[i * (path_chunk + 1) + slot].
-    std::uint32_t first_step = 0;
+    Rollout r;
+    State x = x0;
+    Position p = p0;
+    // by_path: the positions since the last checked chunk are edge_path_[0..slot].
+    std::uint32_t slot = 0;
     std::uint32_t chunk = first_path_chunk;
-    auto path_free = [&](std::size_t i, std::uint32_t last_slot) {
+    auto chunk_free = [&] {
       if constexpr (by_path)
-        return last_slot == 0 ||
-               checker_->path_free(std::span<const Position>(&edge_path_[i * (path_chunk + 1)], last_slot + 1));
+        return slot == 0 || checker_->path_free(std::span<const Position>(edge_path_.data(), slot + 1));
       else
         return true;
     };
-    for (std::size_t i = 0; i < count; ++i) {
-      out[i] = Rollout{};
-      x[i] = x0;
-      p[i] = p0;
-      if constexpr (by_path) edge_path_[i * (path_chunk + 1)] = p0;
-    }
-    for (std::uint32_t k = 1; k <= steps_per_edge_ && n_live > 0; ++k) {
-      std::size_t kept = 0;
-      const std::uint32_t slot = k - first_step;
-      for (std::size_t j = 0; j < n_live; ++j) {
-        const std::size_t i = live[j];
-        Rollout& r = out[i];
-        status[i] = failed;  // until this step passes
-        const State xn = integrate_step<Method>(*model_, x[i], u[i], dt);
-        if (!problem_.state_bounds.contains(xn)) continue;
-        if constexpr (GuardedModel<M>) {
-          if (!model_->valid(xn)) continue;
-        }
-        const Position pn = model_->position(xn);
-        if constexpr (timed) {
-          if (!checker_->segment_free(p[i], pn, t0 + (k - 1) * dt, t0 + k * dt)) continue;
-        } else if constexpr (by_path) {
-          edge_path_[i * (path_chunk + 1) + slot] = pn;  // checked a chunk of steps at a time
-        } else {
-          if (!checker_->segment_free(p[i], pn)) continue;
-        }
-        r.cost += cost_.step_cost(*model_, x[i], xn, u[i], dt);
-        r.extent = std::max(r.extent, (pn - p0).squaredNorm());  // squared until the end
-        x[i] = xn;
-        p[i] = pn;
-        if (problem_.goal.contains(pn)) {
-          r.goal = true;
-          r.steps = k;
-          if constexpr (by_path) {
-            if (!path_free(i, slot)) continue;
-          }
-          status[i] = done;
-        } else {
-          status[i] = running;
-          live[kept++] = static_cast<std::uint8_t>(i);
-        }
+    if constexpr (by_path) edge_path_[0] = p0;
+    for (std::uint32_t k = 1; k <= steps_per_edge_; ++k) {
+      const State xn = integrate_step<Method>(*model_, x, u, dt);
+      if (!problem_.state_bounds.contains(xn)) return Rollout{};
+      if constexpr (GuardedModel<M>) {
+        if (!model_->valid(xn)) return Rollout{};
       }
-      n_live = kept;
+      const Position pn = model_->position(xn);
+      if constexpr (timed) {
+        if (!checker_->segment_free(p, pn, t0 + (k - 1) * dt, t0 + k * dt)) return Rollout{};
+      } else if constexpr (by_path) {
+        edge_path_[++slot] = pn;  // checked a chunk of steps at a time
+      } else {
+        if (!checker_->segment_free(p, pn)) return Rollout{};
+      }
+      r.cost += cost_.step_cost(*model_, x, xn, u, dt);
+      r.extent = std::max(r.extent, (pn - p0).squaredNorm());  // squared until the end
+      x = xn;
+      p = pn;
+      r.steps = k;
+      if (problem_.goal.contains(pn)) {
+        r.goal = true;
+        break;
+      }
       if constexpr (by_path) {
         if (slot == chunk) {  // the chunk is full: check it, keep its last point
-          kept = 0;
-          for (std::size_t j = 0; j < n_live; ++j) {
-            const std::size_t i = live[j];
-            if (!path_free(i, slot)) {
-              status[i] = failed;
-              continue;
-            }
-            edge_path_[i * (path_chunk + 1)] = edge_path_[i * (path_chunk + 1) + slot];
-            live[kept++] = static_cast<std::uint8_t>(i);
-          }
-          n_live = kept;
-          first_step = k;
+          if (!chunk_free()) return Rollout{};
+          edge_path_[0] = pn;
+          slot = 0;
           chunk = std::min(2 * chunk, path_chunk);
         }
       }
     }
-    for (std::size_t i = 0; i < count; ++i) {
-      Rollout& r = out[i];
-      if (status[i] == running) {
-        r.steps = steps_per_edge_;
-        if constexpr (by_path) {
-          if (!path_free(i, steps_per_edge_ - first_step)) status[i] = failed;
-        }
-      }
-      if (status[i] == failed) {
-        r = Rollout{};
-        continue;
-      }
-      r.valid = true;
-      r.end = x[i];
-      r.t_end = t0 + r.steps * dt;
-      r.extent = std::sqrt(r.extent);
-    }
-  }
-  void rollouts(const State& x0, double t0, const Input* u, std::size_t count, Rollout* out) const {
-    if (settings_.integrator == Integrator::euler)
-      rollouts<Integrator::euler>(x0, t0, u, count, out);
-    else
-      rollouts<Integrator::rk4>(x0, t0, u, count, out);
+    if (!chunk_free()) return Rollout{};
+    r.valid = true;
+    r.end = x;
+    r.t_end = t0 + r.steps * dt;
+    r.extent = std::sqrt(r.extent);
+    return r;
   }
 
   /// Target node of a valid rollout from node v: the goal, an existing node in
@@ -940,21 +877,15 @@ class Sbmpo {
   void add_out_edges(std::uint32_t v, std::uint32_t first, bool update_targets) {
     const auto own_cell = grid_.cell_of(nodes_[v].x);
     fresh_.clear();
-    std::array<Input, lanes> u;
-    std::array<Rollout, lanes> r;
-    for (std::size_t s0 = first; s0 < samples_.size(); s0 += lanes) {
-      const std::size_t count = std::min(lanes, samples_.size() - s0);
-      for (std::size_t i = 0; i < count; ++i) u[i] = edge_input(nodes_[v], static_cast<std::uint32_t>(s0 + i));
-      rollouts(nodes_[v].x, nodes_[v].t, u.data(), count, r.data());
-      for (std::size_t i = 0; i < count; ++i) {  // in sample order, as one at a time
-        if (!r[i].valid) continue;
-        nodes_[v].reach = std::max(nodes_[v].reach, r[i].extent);
-        const std::uint32_t w = target_of(r[i], own_cell);
-        if (w == npos) continue;
-        const std::uint32_t e = add_edge(v, w, static_cast<std::uint32_t>(s0 + i), r[i].steps, r[i].cost, r[i].end);
-        if (update_targets) update_vertex(w, e, &r[i].end);
-        else fresh_.push_back({e, r[i].end});
-      }
+    for (auto s = first; s < static_cast<std::uint32_t>(samples_.size()); ++s) {
+      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, edge_input(nodes_[v], s));
+      if (!r.valid) continue;
+      nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
+      const std::uint32_t w = target_of(r, own_cell);
+      if (w == npos) continue;
+      const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
+      if (update_targets) update_vertex(w, e, &r.end);
+      else fresh_.push_back({e, r.end});
     }
   }
 
@@ -1138,7 +1069,7 @@ class Sbmpo {
   std::vector<std::uint32_t> pending_;
   std::vector<FreshEnd> fresh_;  ///< end states of the expansion's new out-edges (add_out_edges)
   std::vector<std::uint32_t> path_;  ///< scratch for extract()
-  mutable std::vector<Position> edge_path_;  ///< scratch for rollouts(): the lanes' positions (by_path)
+  mutable std::vector<Position> edge_path_;  ///< scratch for rollout(): an edge's unchecked positions (by_path)
   std::vector<std::uint8_t> mark_;      ///< scratch for reroot()
   std::vector<std::uint32_t> scratch_;  ///< scratch for reroot()
   std::vector<std::uint32_t> remap_;    ///< scratch for reroot(): old node id -> new

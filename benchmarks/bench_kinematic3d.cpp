@@ -117,7 +117,8 @@ BENCHMARK(BM_PlanCliffCoarse)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->
 /// own settings (examples/03_sec_4_2_scenarios.hpp: grid 0.1 m in position, T = 0.1 s,
 /// period 1 s, f = 0.8 g + h, no wall-clock limit) with examples/03's cliff budget of
 /// 800000 expansions. Counters: planning time, expansions, success (1/0; the status is
-/// in the label), graph_bytes() after the plan and the peak resident memory.
+/// in the label), graph_bytes() after the plan, the bytes per node and per edge,
+/// the edges re-integrated for their end state, and the peak resident memory.
 /// peak_rss_bytes is VmHWM reset just before the world and planner are built
 /// (/proc/self/clear_refs), so it is this row's own peak, including the process's
 /// baseline (rss_start_bytes: the loaded families and what earlier rows left mapped).
@@ -145,6 +146,9 @@ void BM_PlanCliffFine(benchmark::State& state) {
     return benchmark::Counter(static_cast<double>(n), benchmark::Counter::kDefaults, benchmark::Counter::kIs1024);
   };
   state.counters["graph_bytes"] = bytes(planner.graph_bytes());
+  state.counters["node_bytes"] = static_cast<double>(Planner::node_bytes());
+  state.counters["edge_bytes"] = static_cast<double>(Planner::edge_bytes());
+  state.counters["end_replays"] = static_cast<double>(planner.stats().end_replays);  // edges re-integrated for their end state
   state.counters["peak_rss_bytes"] = bytes(sbmpc_bench::peak_rss_bytes());
   state.counters["rss_start_bytes"] = bytes(rss_start);
   char grid[16];

@@ -349,6 +349,9 @@ class Sbmpo {
     return nodes_.capacity() * sizeof(Node) + edges_.capacity() * sizeof(Edge) + grid_.memory_bytes() +
            heap_.memory_bytes();
   }
+  /// Bytes of one node and of one edge in the pools (an edge: 48 whatever the model).
+  [[nodiscard]] static constexpr std::size_t node_bytes() { return sizeof(Node); }
+  [[nodiscard]] static constexpr std::size_t edge_bytes() { return sizeof(Edge); }
 
   /// Work counters of the last plan()/replan() call (for benchmarks and tuning).
   struct Stats {

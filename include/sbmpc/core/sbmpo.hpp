@@ -385,9 +385,9 @@ class Sbmpo {
   /// Debug check of the graph invariants that make plans executable; returns
   /// an empty string when they hold, else the first violation. Recomputed
   /// independently of the search's bookkeeping: (1) a node with a best
-  /// in-edge holds exactly that edge's end state; (2) every out-edge of an
-  /// expanded node re-integrates from the node's current state to exactly its
-  /// stored end (so it starts from that state); (3) no two nodes share a grid
+  /// in-edge holds exactly that edge's end state (re-integrated); (2) every
+  /// out-edge of an expanded node re-integrates from the node's current state
+  /// to its stored end-state hash, steps and cost (so it starts from that state); (3) no two nodes share a grid
   /// cell, with cells recomputed from the states as floor(x_i * (1 / r_i)) (the
   /// grid's definition, see StateGrid::cell_of) and counted in a std::set
   /// against the grid's own table; (4) every node's rhs is eq. 3.6 recomputed

@@ -436,8 +436,7 @@ class Sbmpo {
         const Edge& ed = edges_[e];
         if (!n.expanded && !ed.usable) return id + ": unexpanded but in-edge " + std::to_string(e) + " is dormant";
         if (n.expanded && !nodes_[ed.from].stale) {
-          const bool reaches = replay_end(ed) == n.x && (!timed || edge_t_end(ed) == n.t) &&
-                               (!delta_u_ || same_input(edge_u(ed), n.u));
+          const bool reaches = same_arrival(replay_end(ed), edge_t_end(ed), edge_u(ed), n);
           if (reaches != static_cast<bool>(ed.usable))
             return id + ": in-edge " + std::to_string(e) + (reaches ? " reaches its state but is dormant"
                                                                     : " is usable but does not reach its state");
@@ -702,8 +701,7 @@ class Sbmpo {
   /// end state `fresh` when the caller has it, else re-integrated).
   void take_state(std::uint32_t v, std::uint32_t e, const State* fresh) {
     const Edge& ed = edges_[e];
-    if (fresh) set_state(v, *fresh, edge_t_end(ed), edge_u(ed));
-    else set_state(v, edge_end(ed), edge_t_end(ed), edge_u(ed));
+    set_state(v, fresh ? *fresh : edge_end(ed), edge_t_end(ed), edge_u(ed));
   }
   /// A node takes the state its best incoming edge reaches (Fig. 3.7 replacement).
   /// Only unexpanded nodes get here with a different state (expanded nodes'
@@ -946,15 +944,11 @@ class Sbmpo {
     return replay_end(e);
   }
   [[nodiscard]] State replay_end(const Edge& e) const {
-    const Node& source = nodes_[e.from];
-    const Input u = edge_input(source, e.sample);
-    const double dt = settings_.integration_step;
-    State x = source.x;
+    const Input u = edge_u(e);
+    State x = nodes_[e.from].x;
     const std::uint32_t steps = e.steps;
-    if (settings_.integrator == Integrator::euler)
-      for (std::uint32_t k = 0; k < steps; ++k) x = integrate_step<Integrator::euler>(*model_, x, u, dt);
-    else
-      for (std::uint32_t k = 0; k < steps; ++k) x = integrate_step<Integrator::rk4>(*model_, x, u, dt);
+    for (std::uint32_t k = 0; k < steps; ++k)
+      x = integrate_step(*model_, settings_.integrator, x, u, settings_.integration_step);
     return x;
   }
   /// A 64-bit hash of a state's values (+0 and -0 alike, as State::operator== has them).

@@ -129,11 +129,28 @@ BENCHMARK(BM_PlanTable43)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 /// names in the label) and how many files needed a search refinement (refined_files).
 /// A pass takes about 10 s (two files refine their samples for seconds each), so it
 /// runs a fixed 3 iterations: each file's figure is its median of 3 plans.
+/// The argument is planner.stall_expansions (0: the files' own settings; 1000: refine
+/// once a search stops coming closer to the goal) and changed_plans counts the files
+/// whose plan (cost or expansions) differs from the files' own settings'.
 void BM_PlanTable44(benchmark::State& state) {
-  const auto& [cases, names] = table_4_4();
+  const auto stall = static_cast<std::size_t>(state.range(0));
+  auto [cases, names] = table_4_4();  // a copy, with this stall_expansions
+  std::vector<std::pair<double, std::size_t>> own;  // cost, expansions with the files' settings
+  if (stall > 0) {
+    sbmpc::io::ScenarioPlanner first;
+    for (auto& c : cases) {
+      const auto plan = first.plan_plan(c);
+      own.emplace_back(plan.cost, plan.expansions);
+      c.settings.stall_expansions = stall;
+    }
+  }
+  std::vector<char> changed(cases.size(), 0);
   std::vector<std::size_t> refined(cases.size(), 0);  // plans of each file that refined
   const auto times =
-      plan_each(state, cases, [&](std::size_t i, const auto& plan) { refined[i] += plan.refinements > 0 ? 1 : 0; });
+      plan_each(state, cases, [&](std::size_t i, const auto& plan) {
+        refined[i] += plan.refinements > 0 ? 1 : 0;
+        if (stall > 0 && std::pair(plan.cost, plan.expansions) != own[i]) changed[i] = 1;
+      });
   times.report(state);
   const std::vector<double> medians = times.medians();
   const std::vector<std::size_t> hard = times.slowest(2);
@@ -141,9 +158,10 @@ void BM_PlanTable44(benchmark::State& state) {
   state.counters["second_hardest_ms"] = 1e3 * medians[hard[1]];
   state.counters["refined_files"] =
       static_cast<double>(std::count_if(refined.begin(), refined.end(), [](std::size_t n) { return n > 0; }));
+  state.counters["changed_plans"] = static_cast<double>(std::count(changed.begin(), changed.end(), 1));
   state.SetLabel("hardest " + names[hard[0]] + ", " + names[hard[1]]);
 }
-BENCHMARK(BM_PlanTable44)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlanTable44)->Unit(benchmark::kMillisecond)->Iterations(3)->Arg(0)->Arg(1000);
 
 /// Share of plan time outside model integration and collision queries: each scenario is
 /// planned warm (median of 5), then planned once more recording every model call and

@@ -290,6 +290,29 @@ TEST_CASE("sbmpc plan on public Table 4.3 and 4.4 scenarios re-verifies", "[cli]
   fs::remove_all(work);
 }
 
+// Table 4.4's 021 and 083 have no path in their B = 10 graph: the dissertation's search
+// floods it (the reference's no_path after 107 451 and 105 836 expansions) before it may
+// refine. With planner.stall_expansions the search refines once it stops coming closer
+// to the goal: the plans must re-verify and need at most a tenth of those expansions.
+TEST_CASE("refinement on a stall solves Table 4.4's 021 and 083 without the flood", "[cli][replay][refine]") {
+  const fs::path work = work_dir("sbmpc-cli-replay-stall");
+  const auto reference = read_json(fs::path(SBMPC_DATA_DIR) / "reference" / "plan_results.json");
+  for (const char* id : {"021", "083"}) {
+    const auto dry = reference.at(std::string("table-4.4/") + id + ".json");
+    REQUIRE(dry.at("status") == "no_path");
+    auto scenario = read_json(fs::path(SBMPC_DATA_DIR) / "scenarios" / "table-4.4" / (std::string(id) + ".json"));
+    scenario["planner"]["stall_expansions"] = 1000;
+    scenario["planner"]["time_limit"] = 0;  // budgets in expansions only: a loaded machine must not end it
+    const fs::path file = work / (std::string(id) + ".json");
+    std::ofstream(file) << scenario.dump();
+    plan_and_verify(file, work, std::string("stall-") + id);
+    const auto result = read_json(work / (std::string("stall-") + id + ".result.json"));
+    CHECK(result.at("refinements").get<int>() >= 1);
+    CHECK(10 * result.at("expansions").get<long>() <= dry.at("expansions").get<long>());
+  }
+  fs::remove_all(work);
+}
+
 TEST_CASE("sbmpc plan on public sec. 4.2.4 and 4.3.1 scenarios re-verifies", "[cli][replay]") {
   const fs::path work = work_dir("sbmpc-cli-replay-3d");
   for (const char* family : {"sec-4.2.4", "sec-4.3.1-decoupled", "sec-4.3.1-full"})

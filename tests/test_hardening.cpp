@@ -147,6 +147,20 @@ TEST_CASE("hardening: max_graph_bytes is parsed, written and validated", "[harde
   CHECK_THROWS_WITH(parse(j), "planner.max_graph_bytes: must be >= 1, got 0");
 }
 
+TEST_CASE("planner.stall_expansions is parsed, written and validated", "[hardening][refine]") {
+  json j = table43();
+  CHECK(parse(j).as<Kinematic2D>().settings.stall_expansions == 0u);  // off by default
+  j["planner"]["stall_expansions"] = 1000;
+  const io::Scenario s = parse(j);
+  CHECK(s.as<Kinematic2D>().settings.stall_expansions == 1000u);
+  const io::Scenario back = io::parse_scenario(io::scenario_to_json(s));
+  CHECK(back.as<Kinematic2D>().settings.stall_expansions == 1000u);
+  j["planner"]["stall_expansions"] = -1;
+  CHECK_THROWS_WITH(parse(j), "planner.stall_expansions: must be >= 0, got -1");
+  j["planner"]["stall_expansions"] = 2.5;
+  CHECK_THROWS_WITH(parse(j), Catch::Contains("planner.stall_expansions"));
+}
+
 // ---- Row 2: 200 000 small spheres ---------------------------------------------
 
 namespace {

@@ -1304,6 +1304,86 @@ TEST_CASE("refinement rescues 2-D kinematic searches that run dry, and changes n
   CHECK(same >= 3);
 }
 
+TEST_CASE("a search refined on a stall equals Dijkstra over its final samples", "[search][oracle][refine]") {
+  // Settings::stall_expansions refines while the open list is still full: LPA* edge
+  // insertions on every expanded node, the queued nodes expand with all samples. On the
+  // lattice the result must still be the optimum over the samples the search ended with.
+  const LatticeModel m;
+  int stalled = 0, plain = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+    auto s = lattice_settings(5, 2);  // B = 5 runs dry on none of these queries
+    s.max_refinements = 3;
+    s.stall_expansions = 8;
+    sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
+    const auto pr = random_lattice_problem(rng, m);
+    if (!world.point_free(pr.start)) continue;
+    const auto plan = planner.plan(pr);
+    REQUIRE(planner.samples().size() == std::size_t{5} << plan.refinements);
+    const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, 2, pr.state_bounds);
+    REQUIRE(std::isfinite(oracle));
+    REQUIRE(plan.status == sbmpc::PlanStatus::success);
+    CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+    check_plan_executable(m, world, plan, pr, s);
+    check_one_node_per_cell(planner, m);
+    REQUIRE(planner.check_invariants().empty());
+    (plan.refinements > 0 ? stalled : plain) += 1;
+  }
+  UNSCOPED_INFO("refined on a stall " << stalled << ", not " << plain);
+  CHECK(stalled >= 5);  // the property is exercised
+}
+
+TEST_CASE("refinement on a stall leaves quick searches alone and refined plans exact", "[search][refine]") {
+  // Table 4.4-like worlds with B = 3. stall_expansions cannot fire within the first N
+  // expansions, so a search that ends within N is the same plan bit for bit; a longer one
+  // may refine early, and its plan must still replay exactly. (Table 4.4's floods:
+  // tests/test_cli_replay.cpp, 021 and 083.)
+  const sbmpc::models::Kinematic2D m;
+  constexpr std::size_t stall = 300;
+  int quick = 0, early_refined = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 40, 1.0, 19.0, 0.5, 1.5);
+    sbmpc::Settings<3> s;
+    s.branching = 3;
+    s.time_limit = 0;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem pr;
+    pr.start = Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng));
+    pr.goal = {Vec<2>(20, 20), 0.5};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    if (!world.point_free(Vec<2>(0, 0))) continue;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> dry(m, world, s);
+    const auto a = dry.plan(pr);
+    s.stall_expansions = stall;
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> early(m, world, s);
+    const auto b = early.plan(pr);
+    REQUIRE(a.status != sbmpc::PlanStatus::limit_reached);
+    REQUIRE(b.status != sbmpc::PlanStatus::limit_reached);
+    if (a.expansions <= stall) {
+      REQUIRE(b.status == a.status);
+      CHECK(b.refinements == a.refinements);
+      CHECK(b.expansions == a.expansions);
+      CHECK(b.cost == a.cost);
+      REQUIRE(b.controls.size() == a.controls.size());
+      for (std::size_t i = 0; i < a.controls.size(); ++i) CHECK(b.controls[i].input == a.controls[i].input);
+      ++quick;
+      continue;
+    }
+    if (b.status != sbmpc::PlanStatus::success) continue;
+    check_plan_executable(m, world, b, pr, s);  // replays bit for bit, in bounds, free, in the goal
+    check_one_node_per_cell(early, m);
+    REQUIRE(early.check_invariants().empty());
+    if (b.refinements > a.refinements) ++early_refined;
+  }
+  UNSCOPED_INFO("quick " << quick << ", refined early " << early_refined);
+  CHECK(quick >= 3);
+  CHECK(early_refined >= 2);  // the stall trigger is exercised
+}
+
 TEST_CASE("an unreachable goal ends no_path at the refinement floor", "[search][refine][status]") {
   const LatticeModel m;
   const Circles walled = ring_around_goal();

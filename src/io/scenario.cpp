@@ -187,7 +187,7 @@ Settings<M::state_dim> parse_planner(const json* j, const M& model, detail::Diag
   detail::check_known_keys(*j, path,
                            {"branching", "grid_resolution", "integrator", "integration_step", "control_period",
                             "g_weight", "h_weight", "max_expansions", "time_limit", "max_graph_bytes",
-                            "max_refinements"},
+                            "max_refinements", "stall_expansions"},
                            diag);
   auto field = [&](std::string_view key) -> std::pair<const json*, std::string> {
     return {member(*j, key), member_path(path, key)};
@@ -217,6 +217,8 @@ Settings<M::state_dim> parse_planner(const json* j, const M& model, detail::Diag
   if (auto [v, p] = field("max_graph_bytes"); v)
     s.max_graph_bytes = static_cast<std::size_t>(detail::get_integer(*v, p, 1, std::numeric_limits<long long>::max()));
   if (auto [v, p] = field("max_refinements"); v) s.max_refinements = static_cast<int>(detail::get_integer(*v, p, 0, 30));
+  if (auto [v, p] = field("stall_expansions"); v)
+    s.stall_expansions = static_cast<std::size_t>(detail::get_integer(*v, p, 0, std::numeric_limits<long long>::max()));
   return s;
 }
 
@@ -478,6 +480,7 @@ ojson planner_json(const M& model, const Settings<M::state_dim>& s) {
   if (s.time_limit != d.time_limit) p["time_limit"] = s.time_limit;
   if (s.max_graph_bytes != d.max_graph_bytes) p["max_graph_bytes"] = s.max_graph_bytes;
   if (s.max_refinements != d.max_refinements) p["max_refinements"] = s.max_refinements;
+  if (s.stall_expansions != d.stall_expansions) p["stall_expansions"] = s.stall_expansions;
   return p;
 }
 

@@ -126,6 +126,7 @@ void bind_io(py::module_& m) {
       .def_readonly("planning_time_s", &io::Result::planning_time_s, "Wall-clock planning time [s].")
       .def_readonly("expansions", &io::Result::expansions, "Priority-queue pops.")
       .def_readonly("nodes", &io::Result::nodes, "Nodes in the search graph.")
+      .def_readonly("refinements", &io::Result::refinements, "Sample doublings the search made.")
       .def_property_readonly(
           "trajectory",
           [](const io::Result& r) { return matrix(r.trajectory, 0, [](const io::StateRecord& s) -> const Eigen::VectorXd& { return s.state; }); },

@@ -193,6 +193,10 @@ void bind_planner(py::module_& m) {
       .def_readwrite("max_expansions", &AnySettings::max_expansions, "Expansion limit (then limit_reached).")
       .def_readwrite("time_limit", &AnySettings::time_limit, "Wall-clock limit of a plan() call [s]; <= 0 disables it.")
       .def_readwrite("max_graph_bytes", &AnySettings::max_graph_bytes, "Memory budget of the search graph [bytes].")
+      .def_readwrite("max_refinements", &AnySettings::max_refinements,
+                     "Sample doublings allowed when the search runs dry (0: the dissertation's search).")
+      .def_readwrite("stall_expansions", &AnySettings::stall_expansions,
+                     "Also refine after this many expansions without coming closer to the goal (0: off).")
       .def("__repr__", [](const AnySettings& s) {
         return "Settings(branching=" + std::to_string(s.branching) + ", integrator='" +
                std::string(to_string(s.integrator)) + "', integration_step=" + std::to_string(s.integration_step) +

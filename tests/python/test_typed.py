@@ -164,6 +164,21 @@ def test_settings_and_problem_fields():
         sbmpc.Planner(model, None)
 
 
+def test_refinement_settings_reach_the_search():
+    # Table 4.4's 021 has no path in its B = 10 graph; refining on a stall solves it
+    # in a few thousand expansions instead of flooding 107 k first.
+    s = sbmpc.Settings(max_refinements=3, stall_expansions=1000)
+    assert (s.max_refinements, s.stall_expansions) == (3, 1000)
+    assert (sbmpc.Settings().max_refinements, sbmpc.Settings().stall_expansions) == (5, 0)
+    doc = load_json(TABLE_4_3.parent / "table-4.4" / "021.json")
+    doc["planner"]["stall_expansions"] = 1000
+    doc["planner"]["time_limit"] = 0
+    r = sbmpc.plan(doc)
+    assert r.status == "success" and r.refinements >= 1 and r.expansions < 10000
+    with pytest.raises(sbmpc.ProblemError, match="^max_refinements"):
+        sbmpc.Planner(sbmpc.Kinematic2D(), sbmpc.World(2), sbmpc.Settings(max_refinements=31))
+
+
 def test_world_change_and_replan_avoid_a_new_obstacle():
     model = sbmpc.Kinematic2D()
     world = sbmpc.World(2)

@@ -90,6 +90,17 @@ struct Settings {
   /// is the answer no_path. 0 is the dissertation's behaviour (Fig. 4.3:
   /// no_path as soon as the open list is empty).
   int max_refinements = 5;
+  /// Refinement on a stalled search (0, the default: off). A search that has
+  /// made this many expansions in a row, and at least as many as it had made
+  /// before that stretch, without expanding a node closer to the goal (a
+  /// smaller h) than every node before, refines at once instead of waiting for
+  /// its open list to run dry (e.g. a B = 10 graph flooding a pocket behind an
+  /// obstacle, Table 4.4's 021 and 083). The same refinement and the same
+  /// max_refinements budget; the stretch restarts after each one. It changes
+  /// plans that the search would have found without refining, to better or to
+  /// worse ones (measured in the README), so it is off by default: with 0 a
+  /// refined search is never worse than the unrefined one.
+  std::size_t stall_expansions = 0;
 
   /// Number of integration steps per edge (control_period / integration_step, rounded).
   [[nodiscard]] int steps_per_edge() const {

@@ -50,6 +50,8 @@
 ///    out-edges for the new samples only (integrated from its current state,
 ///    so the invariant above holds) and LPA* continues on the same graph; a
 ///    search that reaches the goal without refining is unchanged bit for bit.
+///    Settings::stall_expansions (off by default) also refines a search that
+///    stopped coming closer to the goal, with its open list not yet empty.
 ///  - Receding horizon (Algorithm 1): reroot() makes the node the vehicle
 ///    reached the new start, keeping the subtree of the search below it
 ///    (its states, edges and costs stay exact, so plans still replay bit for
@@ -577,6 +579,9 @@ class Sbmpo {
   }
 
   PlanStatus compute_shortest_path(std::chrono::steady_clock::time_point t0) {
+    double closest = infinity;    // least h of a node expanded in this call (Settings::stall_expansions)
+    std::size_t progress_at = 0;  // expansions_ when it was reached, or at the last refinement
+    bool stall_refines = settings_.stall_expansions > 0;
     for (;;) {
       const Node& goal = nodes_[goal_id];
       if ((!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) || heap_.empty()) {
@@ -584,6 +589,15 @@ class Sbmpo {
         const Refinement r = refine(t0);  // the open list ran dry: more samples (or the floor)
         if (r == Refinement::floor) break;
         if (r == Refinement::limit) return PlanStatus::limit_reached;
+        progress_at = expansions_;
+        continue;
+      }
+      if (stall_refines && expansions_ - progress_at >= std::max(settings_.stall_expansions, progress_at)) {
+        // No expanded node came closer to the goal for that long: refine now (the open list is not empty).
+        const Refinement r = refine(t0);
+        if (r == Refinement::limit) return PlanStatus::limit_reached;
+        stall_refines = r == Refinement::refined;  // at the floor: search on until the list runs dry
+        progress_at = expansions_;
         continue;
       }
       if (expansions_ >= settings_.max_expansions) return PlanStatus::limit_reached;
@@ -593,6 +607,10 @@ class Sbmpo {
       const std::uint32_t v = heap_.top();
       if (!nodes_[v].expanded && v != goal_id) generate_neighbors(v);
       Node& best = nodes_[v];
+      if (best.h < closest) {
+        closest = best.h;
+        progress_at = expansions_;
+      }
       if (best.g > best.rhs) {
         best.g = best.rhs;
         heap_.remove(v);

@@ -73,6 +73,8 @@ struct AnySettings {
   std::size_t max_expansions;
   double time_limit;
   std::size_t max_graph_bytes;
+  int max_refinements;
+  std::size_t stall_expansions;
 
   /// The library's defaults (Table 4.2), grid empty (the model's).
   AnySettings() : AnySettings(Settings<1>{}) {}
@@ -86,7 +88,9 @@ struct AnySettings {
         h_weight(s.h_weight),
         max_expansions(s.max_expansions),
         time_limit(s.time_limit),
-        max_graph_bytes(s.max_graph_bytes) {
+        max_graph_bytes(s.max_graph_bytes),
+        max_refinements(s.max_refinements),
+        stall_expansions(s.stall_expansions) {
     if (s.grid_resolution) grid_resolution = Eigen::VectorXd(*s.grid_resolution);
   }
 
@@ -104,6 +108,8 @@ struct AnySettings {
     s.max_expansions = max_expansions;
     s.time_limit = time_limit;
     s.max_graph_bytes = max_graph_bytes;
+    s.max_refinements = max_refinements;
+    s.stall_expansions = stall_expansions;
     return s;
   }
 };

@@ -108,7 +108,7 @@ def plan(scenario, strict=False):
     strict: unknown fields are errors instead of warnings.
 
     Returns a Result: .status ("success", "no_path", "limit_reached"),
-    .cost, .path_length, .planning_time_s, .expansions, .nodes,
+    .cost, .path_length, .planning_time_s, .expansions, .nodes, .refinements,
     .trajectory (numpy, one row per integration step: the state), .times,
     .controls (numpy, one row per control: the input), .control_times,
     .control_durations, and .to_dict() -- exactly the sbmpc-result/1

@@ -1208,6 +1208,26 @@ TEST_CASE("delta-u on the position lattice: edges meet at exact states with othe
 
 // --- Refinement (completeness, Settings::max_refinements) --------------------------
 
+/// A Table 4.4-like 2-D kinematic query of seed `seed` (40 circles, goal (20, 20)) with
+/// Table 4.2's settings but B = 3, sparse enough to run dry often, and no wall clock.
+struct SparseQuery {
+  Circles world;
+  sbmpc::Settings<3> settings;
+  sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem problem;
+};
+SparseQuery sparse_kinematic_query(unsigned seed, const sbmpc::models::Kinematic2D& m) {
+  std::mt19937 rng(seed);
+  SparseQuery q;
+  q.world = random_circles(rng, 40, 1.0, 19.0, 0.5, 1.5);
+  q.settings.branching = 3;
+  q.settings.time_limit = 0;
+  q.problem.start = Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng));
+  q.problem.goal = {Vec<2>(20, 20), 0.5};
+  q.problem.state_bounds = m.default_state_bounds();
+  q.problem.input_bounds = m.default_input_bounds();
+  return q;
+}
+
 TEST_CASE("a refined search equals Dijkstra over the refined samples, and the coarser graph has no path",
           "[search][oracle][refine]") {
   // On the lattice every edge is exact, so after r doublings the search is LPA* over
@@ -1256,17 +1276,7 @@ TEST_CASE("refinement rescues 2-D kinematic searches that run dry, and changes n
   int rescued = 0, same = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
     INFO("seed " << seed);
-    std::mt19937 rng(seed);
-    const Circles world = random_circles(rng, 40, 1.0, 19.0, 0.5, 1.5);
-    sbmpc::Settings<3> s;  // Table 4.2 with B = 3: sparse enough to run dry often
-    s.branching = 3;
-    s.max_expansions = 200000;
-    s.time_limit = 0;
-    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem pr;
-    pr.start = Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng));
-    pr.goal = {Vec<2>(20, 20), 0.5};
-    pr.state_bounds = m.default_state_bounds();
-    pr.input_bounds = m.default_input_bounds();
+    auto [world, s, pr] = sparse_kinematic_query(seed, m);
     if (!world.point_free(Vec<2>(0, 0))) continue;
     s.max_refinements = 0;  // the dissertation's search
     sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> plain(m, world, s);
@@ -1345,16 +1355,7 @@ TEST_CASE("refinement on a stall leaves quick searches alone and refined plans e
   int quick = 0, early_refined = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
     INFO("seed " << seed);
-    std::mt19937 rng(seed);
-    const Circles world = random_circles(rng, 40, 1.0, 19.0, 0.5, 1.5);
-    sbmpc::Settings<3> s;
-    s.branching = 3;
-    s.time_limit = 0;
-    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem pr;
-    pr.start = Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng));
-    pr.goal = {Vec<2>(20, 20), 0.5};
-    pr.state_bounds = m.default_state_bounds();
-    pr.input_bounds = m.default_input_bounds();
+    auto [world, s, pr] = sparse_kinematic_query(seed, m);
     if (!world.point_free(Vec<2>(0, 0))) continue;
     sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> dry(m, world, s);
     const auto a = dry.plan(pr);

@@ -1208,6 +1208,20 @@ TEST_CASE("delta-u on the position lattice: edges meet at exact states with othe
 
 // --- Refinement (completeness, Settings::max_refinements) --------------------------
 
+/// The lattice query of seed `seed` for the refinement oracles: 12 circles, then
+/// random_lattice_problem() (in that order from one generator).
+struct LatticeQuery {
+  Circles world;
+  sbmpc::Problem<LatticeModel> problem;
+};
+LatticeQuery lattice_query(unsigned seed, const LatticeModel& m) {
+  std::mt19937 rng(seed);
+  LatticeQuery q;
+  q.world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+  q.problem = random_lattice_problem(rng, m);
+  return q;
+}
+
 /// A Table 4.4-like 2-D kinematic query of seed `seed` (40 circles, goal (20, 20)) with
 /// Table 4.2's settings but B = 3, sparse enough to run dry often, and no wall clock.
 struct SparseQuery {
@@ -1237,13 +1251,11 @@ TEST_CASE("a refined search equals Dijkstra over the refined samples, and the co
   int refined = 0, unrefined = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
     INFO("seed " << seed);
-    std::mt19937 rng(seed);
-    const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+    const auto [world, pr] = lattice_query(seed, m);
     const int b = 3 + static_cast<int>(seed % 3);  // B = 3 runs dry on every query here, B = 5 on none
     auto s = lattice_settings(b, 2);
     s.max_refinements = 4;
     sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
-    const auto pr = random_lattice_problem(rng, m);
     if (!world.point_free(pr.start)) continue;
     const auto plan = planner.plan(pr);
     const std::size_t r = plan.refinements;
@@ -1322,13 +1334,11 @@ TEST_CASE("a search refined on a stall equals Dijkstra over its final samples", 
   int stalled = 0, plain = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
     INFO("seed " << seed);
-    std::mt19937 rng(seed);
-    const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+    const auto [world, pr] = lattice_query(seed, m);
     auto s = lattice_settings(5, 2);  // B = 5 runs dry on none of these queries
     s.max_refinements = 3;
     s.stall_expansions = 8;
     sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
-    const auto pr = random_lattice_problem(rng, m);
     if (!world.point_free(pr.start)) continue;
     const auto plan = planner.plan(pr);
     REQUIRE(planner.samples().size() == std::size_t{5} << plan.refinements);

@@ -584,19 +584,17 @@ class Sbmpo {
     bool stall_refines = settings_.stall_expansions > 0;
     for (;;) {
       const Node& goal = nodes_[goal_id];
-      if ((!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) || heap_.empty()) {
-        if (std::isfinite(goal.g)) break;
-        const Refinement r = refine(t0);  // the open list ran dry: more samples (or the floor)
-        if (r == Refinement::floor) break;
-        if (r == Refinement::limit) return PlanStatus::limit_reached;
-        progress_at = expansions_;
-        continue;
-      }
-      if (stall_refines && expansions_ - progress_at >= std::max(settings_.stall_expansions, progress_at)) {
-        // No expanded node came closer to the goal for that long: refine now (the open list is not empty).
+      const bool done = (!(heap_.top_key() < key(goal)) && goal.rhs == goal.g) || heap_.empty();
+      if (done && std::isfinite(goal.g)) break;
+      // Refine when the open list ran dry, or when no expanded node came closer to the goal
+      // for that long (the list not yet empty): more samples, or the floor.
+      if (done || (stall_refines && expansions_ - progress_at >= std::max(settings_.stall_expansions, progress_at))) {
         const Refinement r = refine(t0);
         if (r == Refinement::limit) return PlanStatus::limit_reached;
-        stall_refines = r == Refinement::refined;  // at the floor: search on until the list runs dry
+        if (r == Refinement::floor) {
+          if (done) break;
+          stall_refines = false;  // at the floor on a stall: search on until the list runs dry
+        }
         progress_at = expansions_;
         continue;
       }
@@ -607,7 +605,7 @@ class Sbmpo {
       const std::uint32_t v = heap_.top();
       if (!nodes_[v].expanded && v != goal_id) generate_neighbors(v);
       Node& best = nodes_[v];
-      if (best.h < closest) {
+      if (stall_refines && best.h < closest) {
         closest = best.h;
         progress_at = expansions_;
       }

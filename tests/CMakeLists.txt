@@ -26,7 +26,7 @@ endfunction()
 
 sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_search.cpp alloc_counter.cpp)
 sbmpc_add_test(test_replay_exact CORE test_replay_exact.cpp)
-sbmpc_add_test(test_models CORE test_kinematic2d.cpp)
+sbmpc_add_test(test_models CORE test_kinematic2d.cpp test_sin_cos.cpp)
 sbmpc_add_test(test_collision test_collision.cpp)
 sbmpc_add_test(test_path_query test_path_query.cpp)
 # The world's lazy builds raced by threads, on its own for the tsan preset (label `concurrency`).
@@ -261,7 +261,8 @@ if(TARGET sbmpc_cli)
              COMMAND ${CMAKE_COMMAND} -DSBMPC=$<TARGET_FILE:sbmpc_cli> -DSCENARIO=${SBMPC_CLI_DATA}/${s}.json
                      -DWORK_DIR=${SBMPC_CLI_WORK}/replay-${tag} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_and_replay.cmake)
   endforeach()
-  # Every public family planned by `sbmpc batch` gives the pre-refactor results
+  # Every public family planned by `sbmpc batch` gives the recorded results (re-recorded only for an
+  # intended change of arithmetic, e.g. the models' own sin_cos; the commit says so)
   # (statuses, costs, expansions, nodes, controls and trajectory; tests/cli/result_digest.py).
   find_program(SBMPC_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   find_program(SBMPC_PYTHON3 NAMES python3)

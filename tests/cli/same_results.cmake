@@ -1,5 +1,5 @@
 # Plans every public scenario family with `sbmpc batch` into a clean directory and
-# compares the results with the pre-refactor reference (tests/cli/result_digest.py
+# compares the results with the recorded reference (tests/cli/result_digest.py
 # check: status, cost, path_length, expansions, nodes and a digest of controls and
 # trajectory, per file). Fails on any difference, a missing result, or a batch that
 # rejected a file. The scenarios are planned from copies with `planner.time_limit`

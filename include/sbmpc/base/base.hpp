@@ -7,4 +7,5 @@
 #include <sbmpc/base/cost.hpp>
 #include <sbmpc/base/model.hpp>
 #include <sbmpc/base/problem.hpp>
+#include <sbmpc/base/sin_cos.hpp>
 #include <sbmpc/base/types.hpp>

@@ -4,6 +4,7 @@
 ///   x' = u cos(psi),  y' = u sin(psi),  psi' = r.
 /// State [x y psi], input [u r]. Default bounds from section 4.1.1.
 #include <sbmpc/base/model.hpp>
+#include <sbmpc/base/sin_cos.hpp>
 
 #include <numbers>
 #include <string_view>
@@ -21,7 +22,8 @@ struct Kinematic2D {
   using Input = Vec<2>;
 
   [[nodiscard]] State derivative(const State& x, const Input& u) const {
-    return State(u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[1]);  // eq. 4.1
+    const SinCos psi = sin_cos(x[2]);
+    return State(u[0] * psi.cos, u[0] * psi.sin, u[1]);  // eq. 4.1
   }
   [[nodiscard]] Vec<2> position(const State& x) const { return x.head<2>(); }
 

@@ -25,6 +25,7 @@
 /// below the surface is negative), so read z as "up": at zero angles w > 0
 /// increases z, and theta > 0 gives z' = -u sin(theta) (nose down).
 #include <sbmpc/base/model.hpp>
+#include <sbmpc/base/sin_cos.hpp>
 
 #include <Eigen/Core>
 
@@ -50,9 +51,9 @@ struct Kinematic3D {
 
   /// J1 of eq. 2.7: body-to-world rotation Rz(psi) Ry(theta) Rx(phi).
   [[nodiscard]] static Eigen::Matrix3d rotation(double phi, double theta, double psi) {
-    const double sf = std::sin(phi), cf = std::cos(phi);
-    const double st = std::sin(theta), ct = std::cos(theta);
-    const double ss = std::sin(psi), cs = std::cos(psi);
+    const auto [sf, cf] = sin_cos(phi);
+    const auto [st, ct] = sin_cos(theta);
+    const auto [ss, cs] = sin_cos(psi);
     Eigen::Matrix3d r;
     r << ct * cs, sf * st * cs - cf * ss, cf * st * cs + sf * ss,  //
         ct * ss, sf * st * ss + cf * cs, cf * st * ss - sf * cs,   //
@@ -62,8 +63,9 @@ struct Kinematic3D {
 
   /// J2 of eq. 2.9: body rates [p q r] to Euler rates [phi' theta' psi'].
   [[nodiscard]] static Eigen::Matrix3d euler_rate_matrix(double phi, double theta) {
-    const double sf = std::sin(phi), cf = std::cos(phi);
-    const double ct = std::cos(theta), tt = std::tan(theta);
+    const auto [sf, cf] = sin_cos(phi);
+    const auto [st, ct] = sin_cos(theta);
+    const double tt = st / ct;
     Eigen::Matrix3d j;
     j << 1.0, sf * tt, cf * tt,  //
         0.0, cf, -sf,            //
@@ -74,9 +76,9 @@ struct Kinematic3D {
   /// Eq. 2.10, written out with one sin/cos per angle (same entries as
   /// rotation() and euler_rate_matrix()).
   [[nodiscard]] State derivative(const State& x, const Input& in) const {
-    const double sf = std::sin(x[3]), cf = std::cos(x[3]);
-    const double st = std::sin(x[4]), ct = std::cos(x[4]);
-    const double ss = std::sin(x[5]), cs = std::cos(x[5]);
+    const auto [sf, cf] = sin_cos(x[3]);
+    const auto [st, ct] = sin_cos(x[4]);
+    const auto [ss, cs] = sin_cos(x[5]);
     const double u = in[0], v = in[1], w = in[2], p = in[3], q = in[4], r = in[5];
     const double sfst = sf * st, cfst = cf * st;
     const double yaw_rate = (sf * q + cf * r) / ct;  // psi' (eq. 2.9, row 3)

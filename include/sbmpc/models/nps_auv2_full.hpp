@@ -55,6 +55,7 @@
 ///    enter eqs. 2.21-2.26 only through delta_bp + delta_bs (K_delta_b/2 = 0),
 ///    so sampling both spreads their sum over [-44, 44] deg.
 #include <sbmpc/base/model.hpp>
+#include <sbmpc/base/sin_cos.hpp>
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
 
 #include <Eigen/LU>
@@ -242,9 +243,9 @@ class NpsAuv2Full : public NpsAuv2Common {
  private:
   struct Trig {
     double sphi, cphi, sth, cth, spsi, cpsi;
-    explicit Trig(const State& x)
-        : sphi(std::sin(x[9])), cphi(std::cos(x[9])), sth(std::sin(x[10])), cth(std::cos(x[10])),
-          spsi(std::sin(x[11])), cpsi(std::cos(x[11])) {}
+    explicit Trig(const State& x) : Trig(sin_cos(x[9]), sin_cos(x[10]), sin_cos(x[11])) {}
+    Trig(SinCos phi, SinCos theta, SinCos psi)
+        : sphi(phi.sin), cphi(phi.cos), sth(theta.sin), cth(theta.cos), spsi(psi.sin), cpsi(psi.cos) {}
   };
 
   [[nodiscard]] static Vec<3> position_rate(const State& x, const Trig& t) {

@@ -2,12 +2,13 @@
 /// \file
 /// sin and cos of one angle together, for the models' integration steps
 /// (eqs. 2.7, 2.9, 4.1 evaluate them at every Euler step). Written out here so
-/// that a plan's bits depend on this library only, not on the C library's
-/// libm, and so that the compiler can schedule it inline with the step.
+/// that the shipped models' steps do not depend on the C library's libm (its
+/// version or vendor), and so that the compiler can schedule it inline with
+/// the step (a 2-D Euler step 19 -> 9 ns, `bench_models`).
 ///
 /// Method. x = k pi/2 + r with k the nearest integer to x 2/pi and
 /// |r| <= pi/4 (+ 1 ulp); pi/2 is split into 33 + 33 + 53 bits (Cody-Waite),
-/// so k * hi and k * mid are exact for |k| < 2^20, and r is kept as r + e
+/// so k * hi and k * mid are exact (|k| < 2^16 here), and r is kept as r + e
 /// (the rounding error of the subtraction, about 2^-100 x). sin and cos of
 /// r + e are the Taylor polynomials to r^17 and r^16 (truncation below
 /// 2^-60 relative on |r| <= pi/4), evaluated by Estrin's scheme, plus the

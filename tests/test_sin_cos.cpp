@@ -76,7 +76,7 @@ TEST_CASE("sin_cos gives the known values and symmetries", "[sin_cos]") {
   const double tiny = std::numeric_limits<double>::denorm_min();
   CHECK(sin_cos(tiny).sin == tiny);
   CHECK(sin_cos(1e-200).sin == 1e-200);
-  // pi/6, pi/3 as doubles are within 1 ulp of the true angles; the values are exact.
+  // pi/6, pi/3, pi/4 as doubles are within 1 ulp of the true angles, whose sin or cos is 0.5 or sqrt(2)/2.
   CHECK(sin_cos(std::numbers::pi / 6).sin == Approx(0.5).epsilon(3e-16));
   CHECK(sin_cos(std::numbers::pi / 3).cos == Approx(0.5).epsilon(3e-16));
   CHECK(sin_cos(std::numbers::pi / 4).sin == Approx(std::numbers::sqrt2 / 2).epsilon(3e-16));

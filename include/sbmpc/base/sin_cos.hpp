@@ -28,15 +28,10 @@ struct SinCos {
   double cos;
 };
 
-#if defined(__GNUC__)
-#define SBMPC_ALWAYS_INLINE [[gnu::always_inline]]
-#else
-#define SBMPC_ALWAYS_INLINE
-#endif
-
 /// Inlined into the model's step (the search's rollout is too large for the
-/// compiler's own inlining budget, and a call would serialise the steps).
-[[nodiscard]] SBMPC_ALWAYS_INLINE inline SinCos sin_cos(double x) {
+/// compiler's own inlining budget, and a call would serialise the steps), as
+/// the collision kernels of src/collision/broad_phase.hpp are.
+[[nodiscard, gnu::always_inline]] inline SinCos sin_cos(double x) {
   constexpr double reduced_limit = 0x1p16;
   if (!(std::abs(x) <= reduced_limit)) return {std::sin(x), std::cos(x)};
   // |x| < 2^-27: sin x = x and cos x = 1 after rounding (x^3/6, x^2/2 below half an ulp); keeps sin(-0) = -0.
@@ -79,5 +74,3 @@ struct SinCos {
 }
 
 }  // namespace sbmpc
-
-#undef SBMPC_ALWAYS_INLINE

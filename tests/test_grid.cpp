@@ -5,6 +5,8 @@
 
 #include <map>
 #include <random>
+#include <unordered_map>
+#include <vector>
 
 using sbmpc::StateGrid;
 using sbmpc::Vec;
@@ -26,22 +28,57 @@ TEST_CASE("one node per cell; only occupied cells stored; growth keeps entries",
   std::uniform_real_distribution<double> d(-50.0, 50.0);
   StateGrid<2> g(Vec<2>::Constant(0.3));
   std::map<StateGrid<2>::Cell, std::uint32_t> oracle;
+  std::vector<StateGrid<2>::Cell> cells;  // node i's cell (the caller's side: the grid stores none)
+  const auto cell_of_node = [&](std::uint32_t n) { return cells.at(n); };
   for (std::uint32_t i = 0; i < 50000; ++i) {
     const auto c = g.cell_of(Vec<2>(d(rng), d(rng)));
-    const auto got = g.find_or_insert(c, i);
+    cells.push_back(c);
+    const auto got = g.find_or_insert(c, i, cell_of_node);
     const auto [it, inserted] = oracle.emplace(c, i);
     REQUIRE(got == it->second);
     (void)inserted;
   }
   CHECK(g.size() == oracle.size());
-  for (const auto& [c, n] : oracle) REQUIRE(g.find(c) == n);
+  for (const auto& [c, n] : oracle) REQUIRE(g.find(c, cell_of_node) == n);
   std::size_t visited = 0;
-  g.for_each([&](const StateGrid<2>::Cell& c, std::uint32_t n) {
+  g.for_each([&](std::uint32_t n) {
     ++visited;
-    CHECK(oracle.at(c) == n);
+    CHECK(oracle.at(cells.at(n)) == n);
   });
   CHECK(visited == oracle.size());
+  // 8-byte slots at a load between 1/4 and 1/2 once grown: at most 32 bytes per cell.
+  CHECK(g.memory_bytes() <= 32 * g.size());
   g.clear();
   CHECK(g.size() == 0);
-  CHECK(g.find(oracle.begin()->first) == StateGrid<2>::npos);
+  CHECK(g.find(oracle.begin()->first, cell_of_node) == StateGrid<2>::npos);
+}
+
+TEST_CASE("cells whose stored hash bits collide stay distinct", "[grid]") {
+  // Two distinct cells with the same 32 hash bits, found by search (birthday bound:
+  // 2^18 cells give about 8 expected pairs). They share a home slot, so each
+  // lookup passes over the other's slot with equal hash bits.
+  std::unordered_map<std::uint32_t, std::int64_t> seen;
+  StateGrid<2>::Cell a{}, b{};
+  bool found = false;
+  for (std::int64_t i = 0; i < (std::int64_t{1} << 20) && !found; ++i) {
+    const StateGrid<2>::Cell c{i, -3};
+    const auto [it, inserted] = seen.emplace(StateGrid<2>::hash(c), i);
+    if (!inserted) {
+      a = {it->second, -3};
+      b = c;
+      found = true;
+    }
+  }
+  REQUIRE(found);
+  REQUIRE(a != b);
+  REQUIRE(StateGrid<2>::hash(a) == StateGrid<2>::hash(b));
+  StateGrid<2> g(Vec<2>::Constant(1.0));
+  const std::vector<StateGrid<2>::Cell> cells{a, b};
+  const auto cell_of_node = [&](std::uint32_t n) { return cells.at(n); };
+  CHECK(g.find_or_insert(a, 0, cell_of_node) == 0);
+  CHECK(g.find(b, cell_of_node) == StateGrid<2>::npos);
+  CHECK(g.find_or_insert(b, 1, cell_of_node) == 1);
+  CHECK(g.size() == 2);
+  CHECK(g.find(a, cell_of_node) == 0);
+  CHECK(g.find(b, cell_of_node) == 1);
 }

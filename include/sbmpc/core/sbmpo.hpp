@@ -190,7 +190,7 @@ class Sbmpo {
   /// that it is exactly the node's on the delta-u coordinates (0 otherwise).
   [[nodiscard]] std::size_t reroot(const State& x, double t, const std::optional<Input>& u = std::nullopt) {
     if (nodes_.empty()) return 0;
-    const std::uint32_t r = grid_.find(grid_.cell_of(x));
+    const std::uint32_t r = find_cell(grid_.cell_of(x));
     if (r == StateGrid<S>::npos || !(nodes_[r].x == x)) return 0;
     if (timed && nodes_[r].t != t) return 0;
     if (delta_u_ && u && !same_input(nodes_[r].u, *u)) return 0;
@@ -292,7 +292,7 @@ class Sbmpo {
     for (std::uint32_t v = first_real + 1; v < nodes_.size(); ++v)
       if (!nodes_[v].expanded) nodes_[v].g = infinity;
     grid_.clear();
-    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) grid_.find_or_insert(grid_.cell_of(nodes_[v].x), v);
+    for (std::uint32_t v = first_real; v < nodes_.size(); ++v) find_or_insert_cell(grid_.cell_of(nodes_[v].x), v);
     heap_.clear();
     pending_.clear();
     for (std::uint32_t v = 0; v < nodes_.size(); ++v) update_vertex(v);
@@ -371,7 +371,7 @@ class Sbmpo {
   [[nodiscard]] std::size_t cell_count() const { return grid_.size(); }
   /// The node owning the grid cell of state `x` (ids in [0, node_count())), if any.
   [[nodiscard]] std::optional<std::size_t> node_at(const State& x) const {
-    const std::uint32_t v = grid_.find(grid_.cell_of(x));
+    const std::uint32_t v = find_cell(grid_.cell_of(x));
     if (v == StateGrid<S>::npos) return std::nullopt;
     return static_cast<std::size_t>(v - first_real);
   }
@@ -548,7 +548,7 @@ class Sbmpo {
       if (std::isnan(start.u[i])) start.u[i] = 0.5 * (input_box_.min[i] + input_box_.max[i]);
     problem_.start_input = start.u;
     nodes_.push_back(start);
-    grid_.find_or_insert(grid_.cell_of(start.x), start_id);
+    find_or_insert_cell(grid_.cell_of(start.x), start_id);
     if (problem_.goal.contains(model_->position(start.x))) {
       // Start already in the goal region: the empty plan.
       add_edge(start_id, goal_id, 0, 0, 0.0, start.x);
@@ -860,6 +860,17 @@ class Sbmpo {
     return r;
   }
 
+  /// The grid stores node indices only: a node's cell is its state's (one node per cell).
+  [[nodiscard]] auto node_cell() const {
+    return [this](std::uint32_t v) { return grid_.cell_of(nodes_[v].x); };
+  }
+  [[nodiscard]] std::uint32_t find_cell(const typename StateGrid<S>::Cell& cell) const {
+    return grid_.find(cell, node_cell());
+  }
+  std::uint32_t find_or_insert_cell(const typename StateGrid<S>::Cell& cell, std::uint32_t new_node) {
+    return grid_.find_or_insert(cell, new_node, node_cell());
+  }
+
   /// Target node of a valid rollout from node v: the goal, an existing node in
   /// the end state's cell, or a new node; npos for a self-loop into v's own cell.
   std::uint32_t target_of(const Rollout& r, const typename StateGrid<S>::Cell& own_cell) {
@@ -867,7 +878,7 @@ class Sbmpo {
     const auto cell = grid_.cell_of(r.end);
     if (cell == own_cell) return npos;
     const auto fresh = static_cast<std::uint32_t>(nodes_.size());
-    const std::uint32_t w = grid_.find_or_insert(cell, fresh);
+    const std::uint32_t w = find_or_insert_cell(cell, fresh);
     if (w == fresh) {
       Node n;
       n.x = r.end;

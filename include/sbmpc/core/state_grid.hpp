@@ -3,6 +3,11 @@
 /// The implicit state grid (sec. 3.3.1.2): states are quantized per
 /// coordinate, and only occupied cells are stored, in an open-addressing
 /// hash table from cell to node index. At most one node per cell.
+///
+/// A slot is 8 bytes: the low 32 bits of the cell's hash and the node index.
+/// The cell itself is not stored: the caller already holds each node's state,
+/// so a lookup whose hash bits match asks `cell_of_node(node)` for the stored
+/// node's cell and compares it whole (a matching hash alone never decides).
 #include <sbmpc/base/types.hpp>
 
 #include <algorithm>
@@ -48,29 +53,44 @@ class StateGrid {
     return c;
   }
 
-  /// Node index stored for `cell`, or npos.
-  [[nodiscard]] std::uint32_t find(const Cell& cell) const {
+  /// Node index stored for `cell`, or npos. `cell_of_node(n)` returns the cell
+  /// node n was stored under.
+  template <class CellOfNode>
+  [[nodiscard]] std::uint32_t find(const Cell& cell, CellOfNode&& cell_of_node) const {
     if (slots_.empty()) return npos;
-    for (std::size_t i = hash(cell) & mask_;; i = (i + 1) & mask_) {
+    const auto h = hash(cell);
+    for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       const Slot& s = slots_[i];
       if (s.node == npos) return npos;
-      if (s.cell == cell) return s.node;
+      if (s.hash == h && cell_of_node(s.node) == cell) return s.node;
     }
   }
 
   /// Node index for `cell`; when the cell is empty, stores `new_node` and returns it.
-  std::uint32_t find_or_insert(const Cell& cell, std::uint32_t new_node) {
+  template <class CellOfNode>
+  std::uint32_t find_or_insert(const Cell& cell, std::uint32_t new_node, CellOfNode&& cell_of_node) {
     if ((size_ + 1) * 2 > slots_.size()) grow();
-    for (std::size_t i = hash(cell) & mask_;; i = (i + 1) & mask_) {
+    const auto h = hash(cell);
+    for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       Slot& s = slots_[i];
       if (s.node == npos) {
-        s.cell = cell;
-        s.node = new_node;
+        s = Slot{h, new_node};
         ++size_;
         return new_node;
       }
-      if (s.cell == cell) return s.node;
+      if (s.hash == h && cell_of_node(s.node) == cell) return s.node;
     }
+  }
+
+  /// The 32 hash bits a slot keeps for `cell` (its table index is their low bits).
+  [[nodiscard]] static std::uint32_t hash(const Cell& c) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (const std::int64_t v : c) {
+      h ^= static_cast<std::uint64_t>(v);
+      h *= 0xBF58476D1CE4E5B9ULL;
+      h ^= h >> 31;
+    }
+    return static_cast<std::uint32_t>(h);
   }
 
   /// Number of occupied cells.
@@ -90,37 +110,32 @@ class StateGrid {
     while (slots_.size() < 2 * n) grow();
   }
 
-  /// Visit every (cell, node) pair.
+  /// Visit every stored node index.
   template <class F>
   void for_each(F&& f) const {
     for (const auto& s : slots_)
-      if (s.node != npos) f(s.cell, s.node);
+      if (s.node != npos) f(s.node);
   }
 
  private:
   struct Slot {
-    Cell cell{};
+    std::uint32_t hash = 0;
     std::uint32_t node = npos;
   };
 
-  [[nodiscard]] static std::size_t hash(const Cell& c) {
-    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
-    for (const std::int64_t v : c) {
-      h ^= static_cast<std::uint64_t>(v);
-      h *= 0xBF58476D1CE4E5B9ULL;
-      h ^= h >> 31;
-    }
-    return static_cast<std::size_t>(h);
-  }
-
+  /// Double the table (at least 1024 slots); entries move by their stored hash
+  /// bits alone. Past 2^32 slots the index simply stops using the higher bits.
   void grow() {
     std::vector<Slot> old = std::move(slots_);
     const std::size_t cap = old.empty() ? 1024 : 2 * old.size();
     slots_.assign(cap, Slot{});
     mask_ = cap - 1;
-    size_ = 0;
-    for (const auto& s : old)
-      if (s.node != npos) find_or_insert(s.cell, s.node);
+    for (const auto& s : old) {
+      if (s.node == npos) continue;
+      std::size_t i = s.hash & mask_;
+      while (slots_[i].node != npos) i = (i + 1) & mask_;
+      slots_[i] = s;
+    }
   }
 
   Vec<N> inv_res_ = Vec<N>::Zero();

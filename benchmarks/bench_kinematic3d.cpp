@@ -146,6 +146,8 @@ void BM_PlanCliffFine(benchmark::State& state) {
     return benchmark::Counter(static_cast<double>(n), benchmark::Counter::kDefaults, benchmark::Counter::kIs1024);
   };
   state.counters["graph_bytes"] = bytes(planner.graph_bytes());
+  state.counters["nodes"] = static_cast<double>(planner.node_count());
+  state.counters["edges"] = static_cast<double>(planner.edge_count());
   state.counters["node_bytes"] = static_cast<double>(Planner::node_bytes());
   state.counters["edge_bytes"] = static_cast<double>(Planner::edge_bytes());
   state.counters["end_replays"] = static_cast<double>(planner.stats().end_replays);  // edges re-integrated for their end state

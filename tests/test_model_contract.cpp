@@ -344,11 +344,11 @@ TEMPLATE_LIST_TEST_CASE("model contract: a plan replays exactly and verifies", "
   CHECK(std::abs(plan.cost - plan.path_length) <= 1e-9 * plan.path_length);  // distance cost
 }
 
-TEMPLATE_LIST_TEST_CASE("model contract: an edge of the search graph is 48 bytes", "[contract][memory]", Shipped) {
+TEMPLATE_LIST_TEST_CASE("model contract: an edge of the search graph is 32 bytes", "[contract][memory]", Shipped) {
   // Edges dominate the graph's memory (up to B per expansion); an edge keeps a
-  // hash of its end state, not the state, so its size does not grow with the model.
+  // 6-bit tag of its end state, not the state, so its size does not grow with the model.
   using Planner = sbmpc::Sbmpo<TestType, BruteForceBalls<TestType::position_dim>>;
-  STATIC_REQUIRE(Planner::edge_bytes() == 48);
+  STATIC_REQUIRE(Planner::edge_bytes() == 32);
   STATIC_REQUIRE(Planner::node_bytes() >= sizeof(typename Planner::State));
 }
 

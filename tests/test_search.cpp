@@ -327,6 +327,50 @@ TEST_CASE("the last control is shortened to the step that enters the goal", "[se
   CHECK(shortened);
 }
 
+TEST_CASE("edges keep their sample and step count at validate()'s limits", "[search][memory]") {
+  // An edge packs its sample index and step count into 25 bits (Sbmpo::Edge);
+  // validate() allows at most max_steps_per_expansion = 10^7 samples x steps.
+  // Both cases sit at that product: 1024 steps per edge (the step count needs
+  // 11 bits) with 9765 samples, and 1 step with max_branching = 10^4 samples.
+  const auto [steps_per_edge, branching] = GENERATE(std::pair{1024, 9765}, std::pair{1, 10000});
+  INFO(steps_per_edge << " steps per edge, B = " << branching);
+  const sbmpc::models::Kinematic2D m;
+  const sbmpc::FreeSpace world;
+  sbmpc::Settings<3> s;
+  s.branching = branching;
+  s.control_period = 1.0;
+  s.integration_step = 1.0 / steps_per_edge;  // exact in binary
+  REQUIRE(static_cast<double>(branching) * steps_per_edge <= sbmpc::max_steps_per_expansion);
+  sbmpc::Sbmpo<sbmpc::models::Kinematic2D, sbmpc::FreeSpace> planner(m, world, s);
+  sbmpc::Sbmpo<sbmpc::models::Kinematic2D, sbmpc::FreeSpace>::Problem pr;
+  pr.start = Vec<3>(0, 0, 0);
+  pr.goal = {Vec<2>(3.05, 0.4), 0.2};  // two controls away at 2 m/s (the last shortened if it can be)
+  pr.state_bounds = m.default_state_bounds();
+  pr.input_bounds = m.default_input_bounds();
+  const auto plan = planner.plan(pr);
+  REQUIRE(plan.status == sbmpc::PlanStatus::success);
+  // Every out-edge re-integrates from its source with its decoded sample to its
+  // stored step count, cost and target cell.
+  CHECK(planner.check_invariants().empty());
+  // The plan's controls, inputs and durations come from the decoded edges; the
+  // node states and the cost come from the search. They must agree.
+  REQUIRE(plan.controls.size() >= 2);
+  REQUIRE(plan.node_states.size() == plan.controls.size() + 1);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < plan.controls.size(); ++i) {
+    const auto& c = plan.controls[i];
+    CHECK(std::find(planner.samples().begin(), planner.samples().end(), c.input) != planner.samples().end());
+    const double steps = c.duration / s.integration_step;
+    CHECK(steps == std::round(steps));
+    k += static_cast<std::size_t>(std::lround(steps));
+    REQUIRE(k < plan.trajectory.size());
+    CHECK(plan.trajectory[k].state == plan.node_states[i + 1]);
+  }
+  CHECK(k + 1 == plan.trajectory.size());
+  if (steps_per_edge > 1) CHECK(plan.controls.back().duration < s.control_period);
+  CHECK(plan.cost == Approx(plan.path_length).epsilon(1e-9));  // distance cost, summed by the search
+}
+
 TEST_CASE("start inside the goal region gives the empty plan", "[search][goal]") {
   const sbmpc::models::Kinematic2D m;
   const sbmpc::FreeSpace world;

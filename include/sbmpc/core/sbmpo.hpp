@@ -254,13 +254,12 @@ class Sbmpo {
         ed.to = remap[old.to];
         Node& target = nodes[ed.to];
         ed.usable = !target.expanded || same_arrival(old, target);  // nodes_ is still the old graph
-        ed.prev_in = ed.prev_out = npos;
+        ed.prev_in = npos;
         ed.next_in = target.first_in;
         ed.next_out = nodes[ed.from].first_out;
         edges.push_back(ed);
         if (ed.next_in != npos) edges[ed.next_in].prev_in = id;
         target.first_in = id;
-        if (ed.next_out != npos) edges[ed.next_out].prev_out = id;
         nodes[ed.from].first_out = id;
         if (mark[old.to] == 1 && nodes_[old.to].best_in == e) target.best_in = id;
       }
@@ -268,6 +267,7 @@ class Sbmpo {
     nodes_.swap(nodes);
     edges_.swap(edges);
     free_edge_ = npos;
+    free_edges_ = 0;
     problem_.start = x;
     problem_.start_time = t;
     problem_.start_input = nodes_[start_id].u;  // the input of the control that reached it
@@ -351,7 +351,7 @@ class Sbmpo {
     return nodes_.capacity() * sizeof(Node) + edges_.capacity() * sizeof(Edge) + grid_.memory_bytes() +
            heap_.memory_bytes();
   }
-  /// Bytes of one node and of one edge in the pools (an edge: 48 whatever the model).
+  /// Bytes of one node and of one edge in the pools (an edge: 32 whatever the model).
   [[nodiscard]] static constexpr std::size_t node_bytes() { return sizeof(Node); }
   [[nodiscard]] static constexpr std::size_t edge_bytes() { return sizeof(Edge); }
 
@@ -367,6 +367,8 @@ class Sbmpo {
 
   /// Nodes currently in the graph (for tests and statistics).
   [[nodiscard]] std::size_t node_count() const { return nodes_.empty() ? 0 : nodes_.size() - first_real; }
+  /// Edges currently in the graph (for statistics: the edge pool's bytes in use are edge_count() * edge_bytes()).
+  [[nodiscard]] std::size_t edge_count() const { return edges_.size() - free_edges_; }
   /// Occupied grid cells; equals node_count() (one node per cell).
   [[nodiscard]] std::size_t cell_count() const { return grid_.size(); }
   /// The node owning the grid cell of state `x` (ids in [0, node_count())), if any.
@@ -420,9 +422,11 @@ class Sbmpo {
       for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
         const Edge& ed = edges_[e];
         if (ed.from != v) return id + ": out-edge list holds an edge of another node";
-        const Rollout r = rollout(n.x, n.t, edge_input(n, ed.sample));
+        const Rollout r = rollout(n.x, n.t, edge_input(n, edge_sample(ed)));
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
-        if (state_hash(r.end) != ed.end_hash || r.steps != ed.steps || r.cost != ed.cost)
+        const bool same_target = r.goal ? ed.to == goal_id
+                                        : ed.to != goal_id && grid_.cell_of(r.end) == grid_.cell_of(nodes_[ed.to].x);
+        if (end_tag_of(r.end) != ed.end_tag || r.steps != edge_steps(ed) || r.cost != ed.cost || !same_target)
           return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
       }
     }
@@ -472,7 +476,7 @@ class Sbmpo {
     bool expanded = false;           ///< out-edges generated from the current state
     bool stale = false;              ///< lost its best in-edge while expanded; awaiting invalidation
   };
-  /// 48 bytes whatever the model. What an edge does not store is re-derived
+  /// 32 bytes whatever the model. What an edge does not store is re-derived
   /// from its source, whose state, time and input are the ones it was
   /// integrated from (an expanded node whose state, time or input changes
   /// loses its out-edges): its input edge_u() = edge_input(source, sample),
@@ -480,13 +484,24 @@ class Sbmpo {
   /// edge_t_end() = source time + steps * integration_step.
   struct Edge {
     std::uint32_t from = npos, to = npos;
-    std::uint32_t sample = 0;          ///< index into samples_
-    std::uint32_t steps : 31 = 0;      ///< integration steps (fewer than per-edge when it ends in the goal)
-    std::uint32_t usable : 1 = 1;      ///< takes part in rhs: target unexpanded, or end == target state
-    std::uint32_t prev_in = npos, next_in = npos, prev_out = npos, next_out = npos;
+    std::uint32_t prev_in = npos, next_in = npos;  ///< PRED list of `to` (doubly linked: unlinked in O(1))
+    std::uint32_t next_out = npos;                 ///< SUCC list of `from` (and the free list)
+    /// edge_sample() << steps_bits_ | edge_steps(): validate() bounds samples x
+    /// steps per edge by max_steps_per_expansion, so 25 bits hold both (see reset()).
+    std::uint32_t sample_steps : 25 = 0;
+    std::uint32_t end_tag : 6 = 0;  ///< top 6 bits of state_hash() of the exact state reached: a filter
+    std::uint32_t usable : 1 = 1;   ///< takes part in rhs: target unexpanded, or end == target state
     double cost = 0.0;
-    std::uint64_t end_hash = 0;        ///< state_hash() of the exact state reached
   };
+  static constexpr int sample_steps_bits = 25;
+  /// end_tag of a state: cheap rejection before an exact comparison (same_arrival).
+  [[nodiscard]] static std::uint32_t end_tag_of(const State& x) {
+    return static_cast<std::uint32_t>(state_hash(x) >> 58);
+  }
+  [[nodiscard]] std::uint32_t edge_sample(const Edge& e) const { return e.sample_steps >> steps_bits_; }
+  [[nodiscard]] std::uint32_t edge_steps(const Edge& e) const {
+    return e.sample_steps & ((std::uint32_t{1} << steps_bits_) - 1);
+  }
   /// An end state handed over by the expansion that integrated it (see fresh_).
   struct FreshEnd {
     std::uint32_t edge;
@@ -520,6 +535,11 @@ class Sbmpo {
     sampler.generate(sample_box_, samples_);
     refinements_ = 0;
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
+    steps_bits_ = std::bit_width(steps_per_edge_);
+    // Every sample index (< the refinement ceiling, see refine()) and step count
+    // must fit Edge::sample_steps: validate() guarantees it (< 2 x 10^7 < 2^25).
+    if ((static_cast<std::uint64_t>(sample_ceiling()) << steps_bits_) > (std::uint64_t{1} << sample_steps_bits))
+      throw ProblemError("control_period", "too many integration steps per control period for the edge encoding");
     if constexpr (by_path) edge_path_.resize(path_chunk + 1);
     nodes_.clear();
     edges_.clear();
@@ -531,6 +551,7 @@ class Sbmpo {
       edges_.reserve(first_edges);
     }
     free_edge_ = npos;
+    free_edges_ = 0;
     heap_.clear();
     grid_.clear();
     pending_.clear();
@@ -630,6 +651,11 @@ class Sbmpo {
   }
 
   enum class Refinement : std::uint8_t { refined, floor, limit };
+  /// Most samples refine() may reach: validate()'s bounds on branching and on the steps of one expansion.
+  [[nodiscard]] std::size_t sample_ceiling() const {
+    const double per_expansion = max_steps_per_expansion / std::max<std::uint32_t>(steps_per_edge_, 1);
+    return std::max(samples_.size(), static_cast<std::size_t>(std::min<double>(max_branching, per_expansion)));
+  }
   /// Double the samples (Settings::max_refinements): append the next points of
   /// the Halton sequence the B samples started, integrate only those from every
   /// expanded node's current state and update the targets (LPA* edge
@@ -637,9 +663,7 @@ class Sbmpo {
   /// time_limit or max_graph_bytes ran out meanwhile (checked per node).
   Refinement refine(std::chrono::steady_clock::time_point t0) {
     const std::size_t old = samples_.size();
-    const double per_expansion = max_steps_per_expansion / std::max<std::uint32_t>(steps_per_edge_, 1);
-    const auto ceiling = static_cast<std::size_t>(std::min<double>(max_branching, per_expansion));
-    const std::size_t target = std::min(2 * old, ceiling);
+    const std::size_t target = std::min(2 * old, sample_ceiling());
     if (refinements_ >= static_cast<std::size_t>(settings_.max_refinements) || target <= old)
       return Refinement::floor;
     samples_.resize(target);
@@ -924,12 +948,12 @@ class Sbmpo {
     for (std::uint32_t s = 0; s < samples_.size(); ++s) {
       std::uint32_t old = npos;
       for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out)
-        if (edges_[e].sample == s) old = e;
+        if (edge_sample(edges_[e]) == s) old = e;
       const Input u = edge_input(nodes_[v], s);
       const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
       if (r.valid) nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       if (old != npos) {
-        if (r.valid && r.steps == edges_[old].steps && r.cost == edges_[old].cost) continue;  // unchanged
+        if (r.valid && r.steps == edge_steps(edges_[old]) && r.cost == edges_[old].cost) continue;  // unchanged
         const std::uint32_t to = edges_[old].to;
         unlink_out(old);
         unlink_in(old);
@@ -949,7 +973,7 @@ class Sbmpo {
   /// time; with delta-u sampling, with the node's input, on which its out-edges depend).
   /// Edge e (of the graph in nodes_) must be an edge whose source is not stale.
   [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) {
-    if (e.end_hash != state_hash(n.x) || (timed && edge_t_end(e) != n.t) ||
+    if (e.end_tag != end_tag_of(n.x) || (timed && edge_t_end(e) != n.t) ||
         (delta_u_ && !same_input(edge_u(e), n.u)))
       return false;
     return edge_end(e) == n.x;  // the hashes agree: confirm exactly
@@ -959,10 +983,10 @@ class Sbmpo {
     return end == n.x && (!timed || t_end == n.t) && (!delta_u_ || same_input(u, n.u));
   }
   /// The input edge e applies: its sample from its source's input (see Edge).
-  [[nodiscard]] Input edge_u(const Edge& e) const { return edge_input(nodes_[e.from], e.sample); }
+  [[nodiscard]] Input edge_u(const Edge& e) const { return edge_input(nodes_[e.from], edge_sample(e)); }
   /// The time edge e reaches its end: exactly the rollout's t0 + steps * integration_step.
   [[nodiscard]] double edge_t_end(const Edge& e) const {
-    return nodes_[e.from].t + e.steps * settings_.integration_step;
+    return nodes_[e.from].t + edge_steps(e) * settings_.integration_step;
   }
   /// The exact end state of edge e, re-integrated from its source's state with
   /// its input: the rollout's integration steps, bit for bit (counted in Stats).
@@ -973,7 +997,7 @@ class Sbmpo {
   [[nodiscard]] State replay_end(const Edge& e) const {
     const Input u = edge_u(e);
     State x = nodes_[e.from].x;
-    const std::uint32_t steps = e.steps;
+    const std::uint32_t steps = edge_steps(e);
     for (std::uint32_t k = 0; k < steps; ++k)
       x = integrate_step(*model_, settings_.integrator, x, u, settings_.integration_step);
     return x;
@@ -996,6 +1020,7 @@ class Sbmpo {
     if (free_edge_ != npos) {
       e = free_edge_;
       free_edge_ = edges_[e].next_out;
+      --free_edges_;
     } else {
       e = static_cast<std::uint32_t>(edges_.size());
       edges_.emplace_back();
@@ -1005,16 +1030,14 @@ class Sbmpo {
     ed = Edge{};
     ed.from = from;
     ed.to = to;
-    ed.sample = sample;
-    ed.steps = steps & 0x7fffffffU;  // < 2^31: validate() bounds the steps per expansion
+    ed.sample_steps = (sample << steps_bits_ | steps) & ((std::uint32_t{1} << sample_steps_bits) - 1);
     ed.next_in = target.first_in;
     ed.next_out = nodes_[from].first_out;
     ed.cost = cost;
-    ed.end_hash = state_hash(end);
+    ed.end_tag = end_tag_of(end);
     ed.usable = !target.expanded || same_arrival(end, edge_t_end(ed), edge_u(ed), target);
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
-    if (ed.next_out != npos) edges_[ed.next_out].prev_out = e;
     nodes_[from].first_out = e;
     return e;
   }
@@ -1029,16 +1052,18 @@ class Sbmpo {
       if (target.expanded) invalidate(ed.to);  // its state came from this edge
     }
   }
+  /// Singly linked: walks the source's at most samples_.size() out-edges (rederive_edges() only).
   void unlink_out(std::uint32_t e) {
-    Edge& ed = edges_[e];
-    if (ed.prev_out != npos) edges_[ed.prev_out].next_out = ed.next_out;
-    else nodes_[ed.from].first_out = ed.next_out;
-    if (ed.next_out != npos) edges_[ed.next_out].prev_out = ed.prev_out;
+    const Edge& ed = edges_[e];
+    std::uint32_t* link = &nodes_[ed.from].first_out;
+    while (*link != e) link = &edges_[*link].next_out;
+    *link = ed.next_out;
   }
   void free_edge(std::uint32_t e) {
     edges_[e].from = edges_[e].to = npos;
     edges_[e].next_out = free_edge_;
     free_edge_ = e;
+    ++free_edges_;
   }
 
   // --- result ----------------------------------------------------------------
@@ -1060,8 +1085,8 @@ class Sbmpo {
     double t = 0.0;
     for (auto it = path.rbegin(); it != path.rend(); ++it) {
       const Edge& ed = edges_[*it];
-      if (ed.steps == 0) continue;  // start inside the goal region
-      const double duration = ed.steps * settings_.integration_step;
+      if (edge_steps(ed) == 0) continue;  // start inside the goal region
+      const double duration = edge_steps(ed) * settings_.integration_step;
       out.controls.push_back({t, duration, edge_u(ed)});
       out.node_states.push_back(ed.to == goal_id ? edge_end(ed) : nodes_[ed.to].x);  // the goal: its entry state
       t += duration;
@@ -1085,9 +1110,11 @@ class Sbmpo {
   Bounds<I> sample_box_{}; ///< the box the Halton samples are scaled into (delta-u: the changes)
   std::size_t refinements_ = 0;  ///< sample doublings of the graph in use (refine())
   std::uint32_t steps_per_edge_ = 0;
+  int steps_bits_ = 0;  ///< low bits of Edge::sample_steps holding the steps: bit_width(steps_per_edge_)
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
   std::uint32_t free_edge_ = npos;
+  std::size_t free_edges_ = 0;  ///< length of the free list
   IndexedHeap heap_;
   StateGrid<S> grid_;
   std::vector<std::uint32_t> pending_;

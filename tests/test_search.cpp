@@ -837,6 +837,7 @@ TEST_CASE("a warm plan() allocates nothing per expansion", "[search][alloc]") {
   pr.state_bounds = m.default_state_bounds();
   pr.input_bounds = m.default_input_bounds();
   (void)planner.plan(pr);  // warm-up sizes the workspace
+  const std::size_t warm_bytes = planner.graph_bytes();
   const long before = sbmpc_test::allocation_count();
   const auto plan = planner.plan(pr);
   const long during = sbmpc_test::allocation_count() - before;
@@ -844,6 +845,9 @@ TEST_CASE("a warm plan() allocates nothing per expansion", "[search][alloc]") {
   INFO("expansions " << plan.expansions << ", allocations " << during);
   CHECK(plan.expansions > 20);
   CHECK(during <= 3);  // only the result's path, controls and trajectory vectors
+  // The edge pool grows by realloc, which operator new does not see.
+  CHECK(planner.stats().edge_pool_growths == 0);
+  CHECK(planner.graph_bytes() == warm_bytes);
 }
 
 // ---- One targeted test per collision rule: an obstacle only one kind of step can hit ----

@@ -4,6 +4,7 @@
 #include <sbmpc/core/cost.hpp>
 #include <sbmpc/core/indexed_heap.hpp>
 #include <sbmpc/core/integrate.hpp>
+#include <sbmpc/core/pool.hpp>
 #include <sbmpc/core/sbmpo.hpp>
 #include <sbmpc/core/state_grid.hpp>
 #include <sbmpc/core/verify.hpp>

@@ -74,6 +74,7 @@
 #include <sbmpc/base/problem.hpp>
 #include <sbmpc/core/cost.hpp>
 #include <sbmpc/core/indexed_heap.hpp>
+#include <sbmpc/core/pool.hpp>
 #include <sbmpc/core/integrate.hpp>
 #include <sbmpc/core/state_grid.hpp>
 #include <sbmpc/core/validate.hpp>
@@ -361,7 +362,8 @@ class Sbmpo {
     std::size_t state_changes = 0;  ///< nodes that took a new state from a new best predecessor
     std::size_t edges_removed = 0;  ///< out-edges dropped because their source's state changed
     std::size_t dormant_woken = 0;  ///< dormant in-edges made usable again when their target was invalidated
-    std::size_t end_replays = 0;    ///< edges re-integrated for their end state (an edge stores only its hash)
+    std::size_t end_replays = 0;    ///< edges re-integrated for their end state (an edge stores only a tag of it)
+    std::size_t edge_pool_growths = 0;  ///< times the edge pool was full and grew (realloc, unseen by operator new)
   };
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
@@ -1023,6 +1025,7 @@ class Sbmpo {
       --free_edges_;
     } else {
       e = static_cast<std::uint32_t>(edges_.size());
+      if (edges_.size() == edges_.capacity()) ++stats_.edge_pool_growths;
       edges_.emplace_back();
     }
     Edge& ed = edges_[e];
@@ -1112,7 +1115,7 @@ class Sbmpo {
   std::uint32_t steps_per_edge_ = 0;
   int steps_bits_ = 0;  ///< low bits of Edge::sample_steps holding the steps: bit_width(steps_per_edge_)
   std::vector<Node> nodes_;
-  std::vector<Edge> edges_;
+  Pool<Edge> edges_;  ///< grows by realloc, without a second copy (see Pool)
   std::uint32_t free_edge_ = npos;
   std::size_t free_edges_ = 0;  ///< length of the free list
   IndexedHeap heap_;
@@ -1125,7 +1128,7 @@ class Sbmpo {
   std::vector<std::uint32_t> scratch_;  ///< scratch for reroot()
   std::vector<std::uint32_t> remap_;    ///< scratch for reroot(): old node id -> new
   std::vector<Node> spare_nodes_;       ///< reroot() builds the kept graph here, then swaps
-  std::vector<Edge> spare_edges_;
+  Pool<Edge> spare_edges_;             ///< the same for the kept edges
   std::size_t expansions_ = 0;
   Stats stats_{};
 };

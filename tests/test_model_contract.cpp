@@ -346,7 +346,7 @@ TEMPLATE_LIST_TEST_CASE("model contract: a plan replays exactly and verifies", "
 
 TEMPLATE_LIST_TEST_CASE("model contract: an edge of the search graph is 32 bytes", "[contract][memory]", Shipped) {
   // Edges dominate the graph's memory (up to B per expansion); an edge keeps a
-  // 6-bit tag of its end state, not the state, so its size does not grow with the model.
+  // 17-bit tag of its end state, not the state, so its size does not grow with the model.
   using Planner = sbmpc::Sbmpo<TestType, BruteForceBalls<TestType::position_dim>>;
   STATIC_REQUIRE(Planner::edge_bytes() == 32);
   STATIC_REQUIRE(Planner::node_bytes() >= sizeof(typename Planner::State));

@@ -328,8 +328,9 @@ TEST_CASE("the last control is shortened to the step that enters the goal", "[se
 }
 
 TEST_CASE("edges keep their sample and step count at validate()'s limits", "[search][memory]") {
-  // An edge packs its sample index and step count into 25 bits (Sbmpo::Edge);
-  // validate() allows at most max_steps_per_expansion = 10^7 samples x steps.
+  // An edge into the goal packs its sample index and step count into 25 bits
+  // (Sbmpo::Edge); validate() allows at most max_steps_per_expansion = 10^7
+  // samples x steps.
   // Both cases sit at that product: 1024 steps per edge (the step count needs
   // 11 bits) with 9765 samples, and 1 step with max_branching = 10^4 samples.
   const auto [steps_per_edge, branching] = GENERATE(std::pair{1024, 9765}, std::pair{1, 10000});

@@ -428,7 +428,8 @@ class Sbmpo {
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
         const bool same_target = r.goal ? ed.to == goal_id
                                         : ed.to != goal_id && grid_.cell_of(r.end) == grid_.cell_of(nodes_[ed.to].x);
-        if (end_tag_of(r.end) != ed.end_tag || r.steps != edge_steps(ed) || r.cost != ed.cost || !same_target)
+        if ((!r.goal && end_tag_of(r.end) != edge_end_tag(ed)) || r.steps != edge_steps(ed) || r.cost != ed.cost ||
+            !same_target)
           return id + ": out-edge " + std::to_string(e) + " was not integrated from the node's current state";
       }
     }
@@ -488,21 +489,28 @@ class Sbmpo {
     std::uint32_t from = npos, to = npos;
     std::uint32_t prev_in = npos, next_in = npos;  ///< PRED list of `to` (doubly linked: unlinked in O(1))
     std::uint32_t next_out = npos;                 ///< SUCC list of `from` (and the free list)
-    /// edge_sample() << steps_bits_ | edge_steps(): validate() bounds samples x
-    /// steps per edge by max_steps_per_expansion, so 25 bits hold both (see reset()).
-    std::uint32_t sample_steps : 25 = 0;
-    std::uint32_t end_tag : 6 = 0;  ///< top 6 bits of state_hash() of the exact state reached: a filter
-    std::uint32_t usable : 1 = 1;   ///< takes part in rhs: target unexpanded, or end == target state
+    /// An edge into the goal stops at the step that enters it: code = sample <<
+    /// steps_bits_ | steps (validate() bounds samples x steps per edge by
+    /// max_steps_per_expansion, so 25 bits hold both; see reset()). An edge into
+    /// a node takes all steps_per_edge_ steps: code = sample | end tag <<
+    /// sample_bits, the tag being 17 bits of the hash of the exact state reached
+    /// (same_arrival's filter; the goal is never expanded, so needs none).
+    std::uint32_t code : 31 = 0;
+    std::uint32_t usable : 1 = 1;  ///< takes part in rhs: target unexpanded, or end == target state
     double cost = 0.0;
   };
-  static constexpr int sample_steps_bits = 25;
-  /// end_tag of a state: cheap rejection before an exact comparison (same_arrival).
+  static constexpr int code_bits = 31, sample_bits = 14, goal_code_bits = 25;
+  static_assert(max_branching < (1 << sample_bits));
+  /// The end tag of a state: cheap rejection before an exact comparison (same_arrival).
   [[nodiscard]] static std::uint32_t end_tag_of(const State& x) {
-    return static_cast<std::uint32_t>(state_hash(x) >> 58);
+    return static_cast<std::uint32_t>(state_hash(x) >> (64 - (code_bits - sample_bits)));
   }
-  [[nodiscard]] std::uint32_t edge_sample(const Edge& e) const { return e.sample_steps >> steps_bits_; }
+  [[nodiscard]] static std::uint32_t edge_end_tag(const Edge& e) { return e.code >> sample_bits; }  // e.to != goal
+  [[nodiscard]] std::uint32_t edge_sample(const Edge& e) const {
+    return e.to == goal_id ? e.code >> steps_bits_ : e.code & ((std::uint32_t{1} << sample_bits) - 1);
+  }
   [[nodiscard]] std::uint32_t edge_steps(const Edge& e) const {
-    return e.sample_steps & ((std::uint32_t{1} << steps_bits_) - 1);
+    return e.to == goal_id ? e.code & ((std::uint32_t{1} << steps_bits_) - 1) : steps_per_edge_;
   }
   /// An end state handed over by the expansion that integrated it (see fresh_).
   struct FreshEnd {
@@ -539,8 +547,8 @@ class Sbmpo {
     steps_per_edge_ = static_cast<std::uint32_t>(settings_.steps_per_edge());
     steps_bits_ = std::bit_width(steps_per_edge_);
     // Every sample index (< the refinement ceiling, see refine()) and step count
-    // must fit Edge::sample_steps: validate() guarantees it (< 2 x 10^7 < 2^25).
-    if ((static_cast<std::uint64_t>(sample_ceiling()) << steps_bits_) > (std::uint64_t{1} << sample_steps_bits))
+    // must fit an edge into the goal's code: validate() guarantees it (< 2 x 10^7 < 2^25).
+    if ((static_cast<std::uint64_t>(sample_ceiling()) << steps_bits_) > (std::uint64_t{1} << goal_code_bits))
       throw ProblemError("control_period", "too many integration steps per control period for the edge encoding");
     if constexpr (by_path) edge_path_.resize(path_chunk + 1);
     nodes_.clear();
@@ -975,10 +983,10 @@ class Sbmpo {
   /// time; with delta-u sampling, with the node's input, on which its out-edges depend).
   /// Edge e (of the graph in nodes_) must be an edge whose source is not stale.
   [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) {
-    if (e.end_tag != end_tag_of(n.x) || (timed && edge_t_end(e) != n.t) ||
+    if (edge_end_tag(e) != end_tag_of(n.x) || (timed && edge_t_end(e) != n.t) ||
         (delta_u_ && !same_input(edge_u(e), n.u)))
       return false;
-    return edge_end(e) == n.x;  // the hashes agree: confirm exactly
+    return edge_end(e) == n.x;  // the tags agree: confirm exactly
   }
   /// The same for a new edge whose end state `end` and arrival time `t_end` are known.
   [[nodiscard]] bool same_arrival(const State& end, double t_end, const Input& u, const Node& n) const {
@@ -1033,11 +1041,11 @@ class Sbmpo {
     ed = Edge{};
     ed.from = from;
     ed.to = to;
-    ed.sample_steps = (sample << steps_bits_ | steps) & ((std::uint32_t{1} << sample_steps_bits) - 1);
+    ed.code = to == goal_id ? (sample << steps_bits_ | steps) & ((std::uint32_t{1} << goal_code_bits) - 1)
+                            : sample | end_tag_of(end) << sample_bits;  // steps == steps_per_edge_ (see Edge)
     ed.next_in = target.first_in;
     ed.next_out = nodes_[from].first_out;
     ed.cost = cost;
-    ed.end_tag = end_tag_of(end);
     ed.usable = !target.expanded || same_arrival(end, edge_t_end(ed), edge_u(ed), target);
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
@@ -1113,7 +1121,7 @@ class Sbmpo {
   Bounds<I> sample_box_{}; ///< the box the Halton samples are scaled into (delta-u: the changes)
   std::size_t refinements_ = 0;  ///< sample doublings of the graph in use (refine())
   std::uint32_t steps_per_edge_ = 0;
-  int steps_bits_ = 0;  ///< low bits of Edge::sample_steps holding the steps: bit_width(steps_per_edge_)
+  int steps_bits_ = 0;  ///< low bits of an edge into the goal's code holding its steps: bit_width(steps_per_edge_)
   std::vector<Node> nodes_;
   Pool<Edge> edges_;  ///< grows by realloc, without a second copy (see Pool)
   std::uint32_t free_edge_ = npos;

@@ -10,8 +10,10 @@
 namespace sbmpc {
 
 /// Advance `x` by `dt` under constant input `u` with the integrator fixed at compile time.
+/// Always inlined: it is the innermost step of the search's rollout, where GCC's
+/// growth limits for the (large) expansion otherwise leave it a call.
 template <Integrator Method, DynamicsModel M>
-[[nodiscard]] StateOf<M> integrate_step(const M& model, const StateOf<M>& x, const InputOf<M>& u, double dt) {
+[[nodiscard, gnu::always_inline]] inline StateOf<M> integrate_step(const M& model, const StateOf<M>& x, const InputOf<M>& u, double dt) {
   if constexpr (DiscreteStepModel<M>) {
     return model.step(x, u, dt);
   } else if constexpr (Method == Integrator::euler) {

@@ -8,7 +8,7 @@
 /// Design (how plans stay executable):
 ///  - Every node holds the exact continuous state reached by integrating its
 ///    best predecessor's state with the edge's input; states are never
-///    snapped to cell centres. An edge stores a 64-bit hash of the exact end
+///    snapped to cell centres. An edge stores a 17-bit tag of the exact end
 ///    state it reaches, not the state: when a node takes an edge's state, the
 ///    edge is re-integrated from its source (the same steps, bit for bit; the
 ///    expansion that made the edge hands its end states over directly). The

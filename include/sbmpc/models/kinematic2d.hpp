@@ -21,7 +21,9 @@ struct Kinematic2D {
   using State = Vec<3>;
   using Input = Vec<2>;
 
-  [[nodiscard]] State derivative(const State& x, const Input& u) const {
+  /// A few flops around one sin_cos: always inlined into the integrator (GCC's
+  /// heuristics dropped it from the search's rollout once the loop grew: 5 % of Table 4.3).
+  [[nodiscard, gnu::always_inline]] State derivative(const State& x, const Input& u) const {
     const SinCos psi = sin_cos(x[2]);
     return State(u[0] * psi.cos, u[0] * psi.sin, u[1]);  // eq. 4.1
   }

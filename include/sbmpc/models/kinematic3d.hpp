@@ -75,7 +75,8 @@ struct Kinematic3D {
 
   /// Eq. 2.10, written out with one sin/cos per angle (same entries as
   /// rotation() and euler_rate_matrix()).
-  [[nodiscard]] State derivative(const State& x, const Input& in) const {
+  /// Always inlined into the integrator, as Kinematic2D's.
+  [[nodiscard, gnu::always_inline]] State derivative(const State& x, const Input& in) const {
     const auto [sf, cf] = sin_cos(x[3]);
     const auto [st, ct] = sin_cos(x[4]);
     const auto [ss, cs] = sin_cos(x[5]);

@@ -74,8 +74,8 @@
 #include <sbmpc/base/problem.hpp>
 #include <sbmpc/core/cost.hpp>
 #include <sbmpc/core/indexed_heap.hpp>
-#include <sbmpc/core/pool.hpp>
 #include <sbmpc/core/integrate.hpp>
+#include <sbmpc/core/pool.hpp>
 #include <sbmpc/core/state_grid.hpp>
 #include <sbmpc/core/validate.hpp>
 #include <sbmpc/sampling/halton.hpp>

@@ -21,8 +21,8 @@ struct Kinematic2D {
   using State = Vec<3>;
   using Input = Vec<2>;
 
-  /// A few flops around one sin_cos: always inlined into the integrator (GCC's
-  /// heuristics dropped it from the search's rollout once the loop grew: 5 % of Table 4.3).
+  /// A few flops around one sin_cos: always inlined into integrate_step (itself
+  /// always inlined), so the whole step stays inside the search's rollout.
   [[nodiscard, gnu::always_inline]] State derivative(const State& x, const Input& u) const {
     const SinCos psi = sin_cos(x[2]);
     return State(u[0] * psi.cos, u[0] * psi.sin, u[1]);  // eq. 4.1

@@ -722,7 +722,8 @@ class Sbmpo {
   }
 
   /// UpdateVertex of edge e's target after its source's g decreased (an
-  /// overconsistent expansion): every other term of eq. 3.6 is unchanged, so
+  /// overconsistent expansion) or after e was added (refine()): every other
+  /// term of eq. 3.6 is unchanged, so
   /// rhs = min(rhs, g(source) + cost) without walking the in-edges; the same
   /// rhs, best predecessor (ties keep the current one) and queue entry as
   /// update_vertex(), to which it defers in the cases it does not cover.
@@ -946,7 +947,9 @@ class Sbmpo {
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
-      if (update_targets) update_vertex(w, e, &r.end);
+      // A new edge adds one term to its target's eq. 3.6 (update_vertex_via); one that does
+      // not reach an expanded target exactly (not usable) adds none.
+      if (update_targets && edges_[e].usable) update_vertex_via(e, &r.end);
       else fresh_.push_back({e, r.end});
     }
   }

@@ -727,12 +727,15 @@ class Sbmpo {
   /// rhs = min(rhs, g(source) + cost) without walking the in-edges; the same
   /// rhs, best predecessor (ties keep the current one) and queue entry as
   /// update_vertex(), to which it defers in the cases it does not cover.
+  /// An edge that is not usable (it misses its expanded target's exact state)
+  /// is no term of eq. 3.6, so nothing changes.
   /// `fresh` (optional) is e's end state, just integrated.
   void update_vertex_via(std::uint32_t e, const State* fresh = nullptr) {
     const Edge& ed = edges_[e];
+    if (!ed.usable) return;
     const std::uint32_t w = ed.to;
     Node& n = nodes_[w];
-    if (w == start_id || n.stale || !ed.usable || nodes_[ed.from].stale ||
+    if (w == start_id || n.stale || nodes_[ed.from].stale ||
         (n.best_in != npos && nodes_[edges_[n.best_in].from].stale)) {
       update_vertex(w, e, fresh);
       return;
@@ -947,9 +950,7 @@ class Sbmpo {
       const std::uint32_t w = target_of(r, own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
-      // A new edge adds one term to its target's eq. 3.6 (update_vertex_via); one that does
-      // not reach an expanded target exactly (not usable) adds none.
-      if (update_targets && edges_[e].usable) update_vertex_via(e, &r.end);
+      if (update_targets) update_vertex_via(e, &r.end);  // one more term of the target's eq. 3.6
       else fresh_.push_back({e, r.end});
     }
   }

@@ -910,10 +910,11 @@ class Sbmpo {
   }
 
   /// Target node of a valid rollout from node v: the goal, an existing node in
-  /// the end state's cell, or a new node; npos for a self-loop into v's own cell.
-  std::uint32_t target_of(const Rollout& r, const typename StateGrid<S>::Cell& own_cell) {
+  /// the end state's cell (`cell`, unused for the goal), or a new node; npos for a
+  /// self-loop into v's own cell.
+  std::uint32_t target_of(const Rollout& r, const typename StateGrid<S>::Cell& cell,
+                          const typename StateGrid<S>::Cell& own_cell) {
     if (r.goal) return goal_id;
-    const auto cell = grid_.cell_of(r.end);
     if (cell == own_cell) return npos;
     const auto fresh = static_cast<std::uint32_t>(nodes_.size());
     const std::uint32_t w = find_or_insert_cell(cell, fresh);
@@ -943,11 +944,28 @@ class Sbmpo {
   void add_out_edges(std::uint32_t v, std::uint32_t first, bool update_targets) {
     const auto own_cell = grid_.cell_of(nodes_[v].x);
     fresh_.clear();
+    // All rollouts first (they read only v and the world), each starting the load of
+    // its end cell's grid slot, then of the node found there: in a large graph these
+    // are cache misses, which then overlap instead of following one another. The
+    // graph is changed afterwards in sample order, exactly as one loop would.
+    rolled_.clear();
     for (auto s = first; s < static_cast<std::uint32_t>(samples_.size()); ++s) {
       const Rollout r = rollout(nodes_[v].x, nodes_[v].t, edge_input(nodes_[v], s));
       if (!r.valid) continue;
       nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
-      const std::uint32_t w = target_of(r, own_cell);
+      const auto cell = r.goal ? own_cell : grid_.cell_of(r.end);  // the goal has no cell
+      if (!r.goal) grid_.prefetch(cell);
+      rolled_.push_back({s, r, cell});
+    }
+    for (const auto& [s, r, cell] : rolled_) {
+      if (r.goal) continue;
+      const std::uint32_t w = grid_.likely_node(cell);
+      if (w == npos) continue;
+      __builtin_prefetch(&nodes_[w].x);
+      __builtin_prefetch(&nodes_[w].first_in);
+    }
+    for (const auto& [s, r, cell] : rolled_) {
+      const std::uint32_t w = target_of(r, cell, own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
       if (update_targets) update_vertex_via(e, &r.end);  // one more term of the target's eq. 3.6
@@ -975,7 +993,7 @@ class Sbmpo {
         update_vertex(to);
       }
       if (!r.valid) continue;
-      const std::uint32_t w = target_of(r, own_cell);
+      const std::uint32_t w = target_of(r, r.goal ? own_cell : grid_.cell_of(r.end), own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
       update_vertex(w, e, &r.end);
@@ -1134,6 +1152,12 @@ class Sbmpo {
   StateGrid<S> grid_;
   std::vector<std::uint32_t> pending_;
   std::vector<FreshEnd> fresh_;  ///< end states of the expansion's new out-edges (add_out_edges)
+  struct Rolled {
+    std::uint32_t sample;
+    Rollout r;
+    typename StateGrid<S>::Cell cell;  ///< of r.end (not for the goal)
+  };
+  std::vector<Rolled> rolled_;  ///< an expansion's valid rollouts, before they become edges (add_out_edges)
   std::vector<std::uint32_t> path_;  ///< scratch for extract()
   mutable std::vector<Position> edge_path_;  ///< scratch for rollout(): an edge's unchecked positions (by_path)
   std::vector<std::uint8_t> mark_;      ///< scratch for reroot()

@@ -82,6 +82,19 @@ class StateGrid {
     }
   }
 
+  /// Start loading `cell`'s home slot into the cache (a hint: the table is unchanged).
+  void prefetch(const Cell& cell) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[hash(cell) & mask_]);
+  }
+  /// The node in `cell`'s home slot when the slot's hash bits are `cell`'s, else
+  /// npos: a guess for prefetching only (the cell is not compared; see find()).
+  [[nodiscard]] std::uint32_t likely_node(const Cell& cell) const {
+    if (slots_.empty()) return npos;
+    const auto h = hash(cell);
+    const Slot& s = slots_[h & mask_];
+    return s.hash == h ? s.node : npos;
+  }
+
   /// The 32 hash bits a slot keeps for `cell` (its table index is their low bits).
   [[nodiscard]] static std::uint32_t hash(const Cell& c) {
     std::uint64_t h = 0x9E3779B97F4A7C15ULL;

@@ -6,6 +6,7 @@
 #include <sbmpc/base/collision.hpp>
 #include <sbmpc/base/cost.hpp>
 #include <sbmpc/base/model.hpp>
+#include <sbmpc/base/prefetch.hpp>
 #include <sbmpc/base/problem.hpp>
 #include <sbmpc/base/sin_cos.hpp>
 #include <sbmpc/base/types.hpp>

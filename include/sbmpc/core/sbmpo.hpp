@@ -71,6 +71,7 @@
 /// and reused by the next plan(): no allocation per expansion once warm.
 /// One planner per thread; models and checkers may be shared between planners.
 #include <sbmpc/base/collision.hpp>
+#include <sbmpc/base/prefetch.hpp>
 #include <sbmpc/base/problem.hpp>
 #include <sbmpc/core/cost.hpp>
 #include <sbmpc/core/indexed_heap.hpp>
@@ -961,8 +962,8 @@ class Sbmpo {
       if (r.goal) continue;
       const std::uint32_t w = grid_.likely_node(cell);
       if (w == npos) continue;
-      __builtin_prefetch(&nodes_[w].x);
-      __builtin_prefetch(&nodes_[w].first_in);
+      sbmpc::prefetch(&nodes_[w].x);
+      sbmpc::prefetch(&nodes_[w].first_in);
     }
     for (const auto& [s, r, cell] : rolled_) {
       const std::uint32_t w = target_of(r, cell, own_cell);

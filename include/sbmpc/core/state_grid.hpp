@@ -8,6 +8,7 @@
 /// The cell itself is not stored: the caller already holds each node's state,
 /// so a lookup whose hash bits match asks `cell_of_node(node)` for the stored
 /// node's cell and compares it whole (a matching hash alone never decides).
+#include <sbmpc/base/prefetch.hpp>
 #include <sbmpc/base/types.hpp>
 
 #include <algorithm>
@@ -84,7 +85,7 @@ class StateGrid {
 
   /// Start loading `cell`'s home slot into the cache (a hint: the table is unchanged).
   void prefetch(const Cell& cell) const {
-    if (!slots_.empty()) __builtin_prefetch(&slots_[hash(cell) & mask_]);
+    if (!slots_.empty()) sbmpc::prefetch(&slots_[hash(cell) & mask_]);
   }
   /// The node in `cell`'s home slot when the slot's hash bits are `cell`'s, else
   /// npos: a guess for prefetching only (the cell is not compared; see find()).

@@ -954,7 +954,7 @@ class Sbmpo {
       const Rollout r = rollout(nodes_[v].x, nodes_[v].t, edge_input(nodes_[v], s));
       if (!r.valid) continue;
       nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
-      const auto cell = r.goal ? own_cell : grid_.cell_of(r.end);  // the goal has no cell
+      const auto cell = grid_.cell_of(r.end);
       if (!r.goal) grid_.prefetch(cell);
       rolled_.push_back({s, r, cell});
     }
@@ -994,7 +994,7 @@ class Sbmpo {
         update_vertex(to);
       }
       if (!r.valid) continue;
-      const std::uint32_t w = target_of(r, r.goal ? own_cell : grid_.cell_of(r.end), own_cell);
+      const std::uint32_t w = target_of(r, grid_.cell_of(r.end), own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
       update_vertex(w, e, &r.end);
@@ -1156,7 +1156,7 @@ class Sbmpo {
   struct Rolled {
     std::uint32_t sample;
     Rollout r;
-    typename StateGrid<S>::Cell cell;  ///< of r.end (not for the goal)
+    typename StateGrid<S>::Cell cell;  ///< of r.end (unused for the goal)
   };
   std::vector<Rolled> rolled_;  ///< an expansion's valid rollouts, before they become edges (add_out_edges)
   std::vector<std::uint32_t> path_;  ///< scratch for extract()

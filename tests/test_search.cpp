@@ -1200,6 +1200,48 @@ TEST_CASE("a re-rooted delta-u search keeps plans bit-exact, smooth and its inva
   }
 }
 
+TEST_CASE("node_input is the input of the control that reached each node of a plan, with and without delta-u",
+          "[search][delta-u]") {
+  // Without delta-u the planner keeps no input per node (it derives it from the
+  // node's best in-edge); with delta-u it stores one. Either way a plan's k-th
+  // control is what reached its (k+1)-th node, and the start holds start_input.
+  const sbmpc::models::Kinematic2D m;
+  const bool delta_u = GENERATE(false, true);
+  INFO("delta-u " << delta_u);
+  int checked = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const Circles world = random_circles(rng, 20, 2.0, 18.0, 0.5, 1.2);
+    auto s = sbmpc::default_settings(m);
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>::Problem pr;
+    pr.start = Vec<3>(0, 0, 0.7);
+    pr.goal = {Vec<2>(19, 19), 0.5};
+    pr.state_bounds = m.default_state_bounds();
+    pr.input_bounds = m.default_input_bounds();
+    if (delta_u) pr.input_change = Vec<2>(0.5, 0.1);
+    pr.start_input = Vec<2>(0.25, -0.05);
+    sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> planner(m, world, s);
+    auto plan = planner.plan(pr);
+    if (plan.status != sbmpc::PlanStatus::success || plan.controls.size() < 3) continue;
+    REQUIRE(planner.node_input(0) == pr.start_input);
+    for (std::size_t k = 0; k + 1 < plan.controls.size(); ++k) {
+      const auto node = planner.node_at(plan.node_states[k + 1]);
+      REQUIRE(node.has_value());
+      REQUIRE(planner.node_state(*node) == plan.node_states[k + 1]);
+      REQUIRE(planner.node_input(*node) == plan.controls[k].input);
+      ++checked;
+    }
+    // Re-rooted at the first control's end, the new start holds that control's input.
+    const Vec<2> applied = plan.controls[0].input;
+    REQUIRE(planner.reroot(plan.node_states[1], 0.0, applied) >= 1);
+    REQUIRE(planner.node_input(0) == applied);
+    plan = planner.replan();
+    REQUIRE(planner.check_invariants().empty());
+  }
+  CHECK(checked >= 20);
+}
+
 TEST_CASE("delta-u options are validated naming the field", "[search][settings][delta-u]") {
   const sbmpc::models::Kinematic2D m;
   const Circles world;

@@ -17,7 +17,19 @@ template <Integrator Method, DynamicsModel M>
   if constexpr (DiscreteStepModel<M>) {
     return model.step(x, u, dt);
   } else if constexpr (Method == Integrator::euler) {
-    return x + dt * model.derivative(x, u);  // x(k+1) = x(k) + T f(x(k), u)
+    // x(k+1) = x(k) + T f(x(k), u). For states of an even number of doubles Eigen's
+    // `x + dt * f` works in 2-double packets, for which GCC stores the derivative's
+    // entries and reloads them in pairs (a store-forwarding stall, 1/6 of a Kinematic3D
+    // rollout); there it is done one coordinate at a time, the same arithmetic. Odd
+    // sizes (Kinematic2D) are scalar either way and keep the expression (faster there).
+    if constexpr (StateOf<M>::SizeAtCompileTime % 2 == 0) {
+      const StateOf<M> d = model.derivative(x, u);
+      StateOf<M> xn = x;
+      for (Eigen::Index i = 0; i < xn.size(); ++i) xn[i] += dt * d[i];
+      return xn;
+    } else {
+      return x + dt * model.derivative(x, u);
+    }
   } else {
     const StateOf<M> k1 = model.derivative(x, u);
     const StateOf<M> k2 = model.derivative(x + 0.5 * dt * k1, u);

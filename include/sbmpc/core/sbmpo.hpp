@@ -59,7 +59,8 @@
 ///    that kept-expanded nodes lead to are re-derived from those edges.
 ///  - Delta-u sampling (Problem::input_change finite, sec. 5.2 / Fig. 5.3b):
 ///    the B samples are input *changes* on those coordinates; every node also holds the input of its best
-///    in-edge (the start: Problem::start_input) and an edge from node v applies
+///    in-edge (the start: Problem::start_input; beside the node pool, in node_u_, which
+///    a plain search leaves empty) and an edge from node v applies
 ///    u = clamp(u_v + delta_s, sampling box) for its whole duration (re-derived
 ///    from its sample and its source's input), so out-edges depend on the node's input as
 ///    well as its state: an expanded node's usable in-edges must reach its
@@ -146,6 +147,7 @@ class Sbmpo {
     settings_ = std::move(resolved);
     grid_.set_resolution(*settings_.grid_resolution);
     nodes_.clear();
+    node_u_.clear();
     edges_.clear();
   }
   /// Use another world (same model and settings); the graph is discarded: call plan() next.
@@ -195,7 +197,7 @@ class Sbmpo {
     const std::uint32_t r = find_cell(grid_.cell_of(x));
     if (r == StateGrid<S>::npos || !(nodes_[r].x == x)) return 0;
     if (timed && nodes_[r].t != t) return 0;
-    if (delta_u_ && u && !same_input(nodes_[r].u, *u)) return 0;
+    if (delta_u_ && u && !same_input(node_u_[r], *u)) return 0;
     // Membership: 1 = in r's subtree (its best chain passes r), 2 = not, 3 = target of a kept edge.
     auto& mark = mark_;
     mark.assign(nodes_.size(), 0);
@@ -224,9 +226,12 @@ class Sbmpo {
     remap.assign(nodes_.size(), npos);
     auto& nodes = spare_nodes_;
     nodes.clear();
+    auto& node_u = spare_node_u_;
+    node_u.clear();
     Node goal;
     goal.x = x;  // unused: the goal is virtual
     nodes.push_back(goal);
+    if (delta_u_) node_u.push_back(Input::Zero());
     remap[goal_id] = goal_id;
     auto take = [&](std::uint32_t v) {
       remap[v] = static_cast<std::uint32_t>(nodes.size());
@@ -234,10 +239,10 @@ class Sbmpo {
       n.x = nodes_[v].x;
       n.t = nodes_[v].t;
       n.h = nodes_[v].h;
-      n.u = nodes_[v].u;
       n.reach = nodes_[v].reach;
       n.expanded = mark[v] == 1 && nodes_[v].expanded;
       nodes.push_back(n);
+      if (delta_u_) node_u.push_back(node_u_[v]);
     };
     take(r);
     for (std::uint32_t v = first_real; v < nodes_.size(); ++v)
@@ -255,7 +260,7 @@ class Sbmpo {
         ed.from = remap[old.from];
         ed.to = remap[old.to];
         Node& target = nodes[ed.to];
-        ed.usable = !target.expanded || same_arrival(old, target);  // nodes_ is still the old graph
+        ed.usable = !target.expanded || same_arrival(old, old.to);  // nodes_ is still the old graph
         ed.prev_in = npos;
         ed.next_in = target.first_in;
         ed.next_out = nodes[ed.from].first_out;
@@ -266,13 +271,18 @@ class Sbmpo {
         if (mark[old.to] == 1 && nodes_[old.to].best_in == e) target.best_in = id;
       }
     }
+    // The input of the control that reached r: the start's input from now on.
+    const Input reached_u = delta_u_                      ? node_u_[r]
+                            : nodes_[r].best_in != npos ? edge_u(edges_[nodes_[r].best_in])
+                                                        : problem_.start_input;
     nodes_.swap(nodes);
+    node_u_.swap(node_u);
     edges_.swap(edges);
     free_edge_ = npos;
     free_edges_ = 0;
     problem_.start = x;
     problem_.start_time = t;
-    problem_.start_input = nodes_[start_id].u;  // the input of the control that reached it
+    problem_.start_input = reached_u;
     // Path costs from the new root along the kept tree (parents first: follow the chain up).
     Node& root = nodes_[start_id];
     root.rhs = 0.0;
@@ -350,8 +360,8 @@ class Sbmpo {
   /// Bytes held by the search graph (node and edge pools, grid, queue; by
   /// capacity): what Settings::max_graph_bytes bounds.
   [[nodiscard]] std::size_t graph_bytes() const {
-    return nodes_.capacity() * sizeof(Node) + edges_.capacity() * sizeof(Edge) + grid_.memory_bytes() +
-           heap_.memory_bytes();
+    return nodes_.capacity() * sizeof(Node) + node_u_.capacity() * sizeof(Input) +
+           edges_.capacity() * sizeof(Edge) + grid_.memory_bytes() + heap_.memory_bytes();
   }
   /// Bytes of one node and of one edge in the pools (an edge: 32 whatever the model).
   [[nodiscard]] static constexpr std::size_t node_bytes() { return sizeof(Node); }
@@ -382,8 +392,13 @@ class Sbmpo {
   }
   /// The exact state held by node `i` (i in [0, node_count())).
   [[nodiscard]] const State& node_state(std::size_t i) const { return nodes_[i + first_real].x; }
-  /// The input of node `i`'s best in-edge (the start: start_input); used by delta-u sampling.
-  [[nodiscard]] const Input& node_input(std::size_t i) const { return nodes_[i + first_real].u; }
+  /// The input of node `i`'s best in-edge (the start, and a node without one:
+  /// start_input), on which delta-u sampling builds its out-edges.
+  [[nodiscard]] Input node_input(std::size_t i) const {
+    const auto v = static_cast<std::uint32_t>(i + first_real);
+    if (delta_u_) return node_u_[v];
+    return v == start_id || nodes_[v].best_in == npos ? problem_.start_input : edge_u(edges_[nodes_[v].best_in]);
+  }
   /// The samples used at every expansion (the first `branching` Halton points,
   /// `branching * 2^refinements` after refinements): inputs,
   /// or with delta-u sampling (Problem::input_change) input changes in [-input_change, input_change].
@@ -414,7 +429,7 @@ class Sbmpo {
         if (e.to != v) return id + ": best in-edge does not point to it";
         if (!(replay_end(e) == n.x)) return id + ": state differs from its best in-edge's end state";
         if (timed && edge_t_end(e) != n.t) return id + ": time differs from its best in-edge's arrival time";
-        if (delta_u_ && !same_input(edge_u(e), n.u)) return id + ": input differs from its best in-edge's input";
+        if (delta_u_ && !same_input(edge_u(e), node_u_[v])) return id + ": input differs from its best in-edge's input";
       }
       std::vector<double> cell(static_cast<std::size_t>(S));
       for (int i = 0; i < S; ++i)
@@ -425,7 +440,7 @@ class Sbmpo {
       for (std::uint32_t e = n.first_out; e != npos; e = edges_[e].next_out) {
         const Edge& ed = edges_[e];
         if (ed.from != v) return id + ": out-edge list holds an edge of another node";
-        const Rollout r = rollout(n.x, n.t, edge_input(n, edge_sample(ed)));
+        const Rollout r = rollout(n.x, n.t, edge_input(v, edge_sample(ed)));
         if (!r.valid) return id + ": out-edge " + std::to_string(e) + " is no longer valid from the node's state";
         const bool same_target = r.goal ? ed.to == goal_id
                                         : ed.to != goal_id && grid_.cell_of(r.end) == grid_.cell_of(nodes_[ed.to].x);
@@ -446,7 +461,7 @@ class Sbmpo {
         const Edge& ed = edges_[e];
         if (!n.expanded && !ed.usable) return id + ": unexpanded but in-edge " + std::to_string(e) + " is dormant";
         if (n.expanded && !nodes_[ed.from].stale) {
-          const bool reaches = same_arrival(replay_end(ed), edge_t_end(ed), edge_u(ed), n);
+          const bool reaches = same_arrival(replay_end(ed), edge_t_end(ed), edge_u(ed), v);
           if (reaches != static_cast<bool>(ed.usable))
             return id + ": in-edge " + std::to_string(e) + (reaches ? " reaches its state but is dormant"
                                                                     : " is usable but does not reach its state");
@@ -473,7 +488,6 @@ class Sbmpo {
     double g = infinity;
     double rhs = infinity;
     double h = 0.0;
-    Input u = Input::Zero();         ///< input of its best in-edge (delta-u sampling; the start: start_input)
     std::uint32_t best_in = npos;    ///< edge defining rhs (eq. 3.6)
     std::uint32_t first_in = npos;   ///< PRED list
     std::uint32_t first_out = npos;  ///< SUCC list
@@ -575,11 +589,12 @@ class Sbmpo {
     start.t = problem.start_time;
     start.rhs = 0.0;
     start.h = heuristic_.estimate(*model_, start.x, problem_.goal);
-    start.u = problem_.start_input;
     for (int i = 0; i < I; ++i)
-      if (std::isnan(start.u[i])) start.u[i] = 0.5 * (input_box_.min[i] + input_box_.max[i]);
-    problem_.start_input = start.u;
+      if (std::isnan(problem_.start_input[i]))
+        problem_.start_input[i] = 0.5 * (input_box_.min[i] + input_box_.max[i]);
     nodes_.push_back(start);
+    node_u_.clear();
+    if (delta_u_) node_u_.insert(node_u_.end(), {Input::Zero(), problem_.start_input});  // goal, start
     find_or_insert_cell(grid_.cell_of(start.x), start_id);
     if (problem_.goal.contains(model_->position(start.x))) {
       // Start already in the goal region: the empty plan.
@@ -764,9 +779,9 @@ class Sbmpo {
   void set_state(std::uint32_t v, const State& x, double t, const Input& u) {
     Node& n = nodes_[v];
     const bool same_time = !timed || t == n.t;
-    const bool same_u = !delta_u_ || same_input(u, n.u);
+    const bool same_u = !delta_u_ || same_input(u, node_u_[v]);
     n.t = t;
-    n.u = u;
+    if (delta_u_) node_u_[v] = u;
     if (x == n.x && same_time && same_u) return;
     ++stats_.state_changes;
     n.x = x;
@@ -815,11 +830,12 @@ class Sbmpo {
   // --- Algorithm 3 -----------------------------------------------------------
   /// The input sample `s` applies from node `n`: the sample itself, or with
   /// delta-u sampling the node's input plus the sampled change, clamped to the box.
-  [[nodiscard]] Input edge_input(const Node& n, std::uint32_t s) const {
+  [[nodiscard]] Input edge_input(std::uint32_t v, std::uint32_t s) const {
     if (!delta_u_) return samples_[s];
     Input u = samples_[s];
+    const Input& from = node_u_[v];
     for (int i = 0; i < I; ++i)
-      if (std::isfinite(problem_.input_change[i])) u[i] = std::clamp(n.u[i] + u[i], input_box_.min[i], input_box_.max[i]);
+      if (std::isfinite(problem_.input_change[i])) u[i] = std::clamp(from[i] + u[i], input_box_.min[i], input_box_.max[i]);
     return u;
   }
   /// Inputs equal on the delta-u coordinates (those out-edges depend on).
@@ -925,6 +941,7 @@ class Sbmpo {
       n.t = r.t_end;
       n.h = heuristic_.estimate(*model_, r.end, problem_.goal);
       nodes_.push_back(n);
+      if (delta_u_) node_u_.push_back(Input::Zero());  // set with its state (set_state)
     }
     return w;
   }
@@ -932,7 +949,7 @@ class Sbmpo {
   void generate_neighbors(std::uint32_t v) {
     // From now on only in-edges reaching exactly this state define rhs.
     for (std::uint32_t e = nodes_[v].first_in; e != npos; e = edges_[e].next_in)
-      edges_[e].usable = e == nodes_[v].best_in || same_arrival(edges_[e], nodes_[v]);
+      edges_[e].usable = e == nodes_[v].best_in || same_arrival(edges_[e], v);
     nodes_[v].expanded = true;
     nodes_[v].reach = 0.0;
     add_out_edges(v, 0, /*update_targets=*/false);  // the expansion updates them (Alg. 2)
@@ -951,7 +968,7 @@ class Sbmpo {
     // graph is changed afterwards in sample order, exactly as one loop would.
     rolled_.clear();
     for (auto s = first; s < static_cast<std::uint32_t>(samples_.size()); ++s) {
-      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, edge_input(nodes_[v], s));
+      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, edge_input(v, s));
       if (!r.valid) continue;
       nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       const auto cell = grid_.cell_of(r.end);
@@ -982,7 +999,7 @@ class Sbmpo {
       std::uint32_t old = npos;
       for (std::uint32_t e = nodes_[v].first_out; e != npos; e = edges_[e].next_out)
         if (edge_sample(edges_[e]) == s) old = e;
-      const Input u = edge_input(nodes_[v], s);
+      const Input u = edge_input(v, s);
       const Rollout r = rollout(nodes_[v].x, nodes_[v].t, u);
       if (r.valid) nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       if (old != npos) {
@@ -1005,18 +1022,20 @@ class Sbmpo {
   /// An edge reaches node n exactly: its state (and, with a timed checker, its
   /// time; with delta-u sampling, with the node's input, on which its out-edges depend).
   /// Edge e (of the graph in nodes_) must be an edge whose source is not stale.
-  [[nodiscard]] bool same_arrival(const Edge& e, const Node& n) {
+  [[nodiscard]] bool same_arrival(const Edge& e, std::uint32_t w) {
+    const Node& n = nodes_[w];
     if (edge_end_tag(e) != end_tag_of(n.x) || (timed && edge_t_end(e) != n.t) ||
-        (delta_u_ && !same_input(edge_u(e), n.u)))
+        (delta_u_ && !same_input(edge_u(e), node_u_[w])))
       return false;
     return edge_end(e) == n.x;  // the tags agree: confirm exactly
   }
   /// The same for a new edge whose end state `end` and arrival time `t_end` are known.
-  [[nodiscard]] bool same_arrival(const State& end, double t_end, const Input& u, const Node& n) const {
-    return end == n.x && (!timed || t_end == n.t) && (!delta_u_ || same_input(u, n.u));
+  [[nodiscard]] bool same_arrival(const State& end, double t_end, const Input& u, std::uint32_t w) const {
+    const Node& n = nodes_[w];
+    return end == n.x && (!timed || t_end == n.t) && (!delta_u_ || same_input(u, node_u_[w]));
   }
   /// The input edge e applies: its sample from its source's input (see Edge).
-  [[nodiscard]] Input edge_u(const Edge& e) const { return edge_input(nodes_[e.from], edge_sample(e)); }
+  [[nodiscard]] Input edge_u(const Edge& e) const { return edge_input(e.from, edge_sample(e)); }
   /// The time edge e reaches its end: exactly the rollout's t0 + steps * integration_step.
   [[nodiscard]] double edge_t_end(const Edge& e) const {
     return nodes_[e.from].t + edge_steps(e) * settings_.integration_step;
@@ -1069,7 +1088,7 @@ class Sbmpo {
     ed.next_in = target.first_in;
     ed.next_out = nodes_[from].first_out;
     ed.cost = cost;
-    ed.usable = !target.expanded || same_arrival(end, edge_t_end(ed), edge_u(ed), target);
+    ed.usable = !target.expanded || same_arrival(end, edge_t_end(ed), edge_u(ed), to);
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
     nodes_[from].first_out = e;
@@ -1140,6 +1159,10 @@ class Sbmpo {
   Problem problem_{};
   std::vector<Input> samples_;
   bool delta_u_ = false;   ///< delta-u sampling (some problem_.input_change finite)
+  /// With delta-u sampling only, beside nodes_: each node's input, that of its best
+  /// in-edge (the start: start_input), on which its out-edges depend. Empty
+  /// otherwise, where it would be a third of a 3-D node (Node).
+  std::vector<Input> node_u_;
   Bounds<I> input_box_{};  ///< sampled input box: delta-u clamps to it
   Bounds<I> sample_box_{}; ///< the box the Halton samples are scaled into (delta-u: the changes)
   std::size_t refinements_ = 0;  ///< sample doublings of the graph in use (refine())
@@ -1165,6 +1188,7 @@ class Sbmpo {
   std::vector<std::uint32_t> scratch_;  ///< scratch for reroot()
   std::vector<std::uint32_t> remap_;    ///< scratch for reroot(): old node id -> new
   std::vector<Node> spare_nodes_;       ///< reroot() builds the kept graph here, then swaps
+  std::vector<Input> spare_node_u_;     ///< the same for node_u_
   Pool<Edge> spare_edges_;             ///< the same for the kept edges
   std::size_t expansions_ = 0;
   Stats stats_{};

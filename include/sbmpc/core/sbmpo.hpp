@@ -271,10 +271,7 @@ class Sbmpo {
         if (mark[old.to] == 1 && nodes_[old.to].best_in == e) target.best_in = id;
       }
     }
-    // The input of the control that reached r: the start's input from now on.
-    const Input reached_u = delta_u_                      ? node_u_[r]
-                            : nodes_[r].best_in != npos ? edge_u(edges_[nodes_[r].best_in])
-                                                        : problem_.start_input;
+    const Input reached_u = node_input(r - first_real);  // the start's input from now on
     nodes_.swap(nodes);
     node_u_.swap(node_u);
     edges_.swap(edges);

@@ -153,8 +153,9 @@ TEST_CASE("a current adds to the position rate only (known values)", "[loop][cur
   const Vec<3> x(1.0, 2.0, 0.5);
   const Vec<2> u(1.5, 0.1);
   const Vec<3> d = k.derivative(x, u);
-  CHECK(d[0] == 1.5 * std::cos(0.5) + 0.2);
-  CHECK(d[1] == 1.5 * std::sin(0.5) - 0.1);
+  // The model's sin_cos is within 1 ulp of the libm values, not always equal to them.
+  CHECK(d[0] == Approx(1.5 * std::cos(0.5) + 0.2).epsilon(1e-15));
+  CHECK(d[1] == Approx(1.5 * std::sin(0.5) - 0.1).epsilon(1e-15));
   CHECK(d[2] == 0.1);
   // The gradient: c(p) = v + G p.
   k.current.gradient << 0.0, 0.1, -0.1, 0.0;

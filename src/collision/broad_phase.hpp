@@ -9,8 +9,9 @@
 /// de-duplication; a longer one is split into such pieces, each checked
 /// exactly. A polyline (path_free: the integration states of a whole edge)
 /// first gathers the items whose inflated AABB meets the polyline's AABB
-/// (all items' boxes in a small world, the core lists of the cells the AABB
-/// covers in a large one); with none it is free without a narrow-phase call,
+/// from the core lists of the cells that AABB covers (in small worlds too:
+/// scanning every item's box instead made Table 4.4 1.5x slower and Table
+/// 4.3 4 %); with none it is free without a narrow-phase call,
 /// otherwise each segment tests only the gathered items whose box meets the
 /// segment's AABB. Cells list items by their index in build()'s input; `ids`
 /// maps it to the caller's encoding and `boxes` holds its inflated AABB.
@@ -53,9 +54,8 @@ struct UniformGrid {
   std::vector<std::uint32_t> ids;    ///< the caller's item id, by index
   std::vector<Box> boxes;            ///< the inflated AABB, by index
 
-  /// path_free() gathers at most this many items, and scans every item's box
-  /// (instead of the cells') in a world of at most this many; beyond either
-  /// it checks the polyline segment by segment (the same answers).
+  /// path_free() gathers at most this many items; beyond it, it checks the
+  /// polyline segment by segment (the same answers).
   static constexpr std::size_t max_gathered = 64;
   /// path_free() reads the core lists of at most this many cells.
   static constexpr std::size_t max_path_cells = 256;
@@ -179,46 +179,41 @@ struct UniformGrid {
       finite = finite && p[k].allFinite();
     }
     if (!finite) return false;  // as segment_free
-    std::array<std::uint32_t, max_gathered> found{};
+    std::array<std::uint32_t, max_gathered> found;  // [0, n_found) is written before it is read
     std::size_t n_found = 0;
     auto per_segment = [&] {
       for (std::size_t k = 1; k < count; ++k)
         if (!segment_free(p[k - 1], p[k], hit)) return false;
       return true;
     };
-    if (boxes.size() <= max_gathered) {
-      for (std::uint32_t j = 0; j < boxes.size(); ++j)
-        if (overlap(boxes[j], plo, phi)) found[n_found++] = j;
-    } else {
-      std::array<int, D> c0{}, c1{};
-      std::size_t cells = 1;
-      for (int i = 0; i < D; ++i) {
-        const double f0 = cell_coord(plo, i), f1 = cell_coord(phi, i);
-        if (f1 < 0.0 || f0 >= static_cast<double>(n[i])) return true;  // beyond every AABB
-        c0[i] = f0 <= 0.0 ? 0 : static_cast<int>(f0);
-        c1[i] = f1 >= static_cast<double>(n[i] - 1) ? n[i] - 1 : static_cast<int>(f1);
-        cells *= static_cast<std::size_t>(c1[i] - c0[i] + 1);
+    std::array<int, D> c0{}, c1{};
+    std::size_t cells = 1;
+    for (int i = 0; i < D; ++i) {
+      const double f0 = cell_coord(plo, i), f1 = cell_coord(phi, i);
+      if (f1 < 0.0 || f0 >= static_cast<double>(n[i])) return true;  // beyond every AABB
+      c0[i] = f0 <= 0.0 ? 0 : static_cast<int>(f0);
+      c1[i] = f1 >= static_cast<double>(n[i] - 1) ? n[i] - 1 : static_cast<int>(f1);
+      cells *= static_cast<std::size_t>(c1[i] - c0[i] + 1);
+    }
+    if (cells > max_path_cells) return per_segment();
+    std::array<int, D> c = c0;
+    for (;;) {
+      const std::size_t cell = cell_index(c);
+      for (std::uint32_t k = start[cell], end = mid[cell]; k < end; ++k) {
+        const std::uint32_t j = items[k];
+        if (!overlap(boxes[j], plo, phi)) continue;
+        bool seen = false;
+        for (std::size_t q = 0; q < n_found && !seen; ++q) seen = found[q] == j;
+        if (seen) continue;
+        if (n_found == max_gathered) return per_segment();
+        found[n_found++] = j;
       }
-      if (cells > max_path_cells) return per_segment();
-      std::array<int, D> c = c0;
-      for (;;) {
-        const std::size_t cell = cell_index(c);
-        for (std::uint32_t k = start[cell], end = mid[cell]; k < end; ++k) {
-          const std::uint32_t j = items[k];
-          if (!overlap(boxes[j], plo, phi)) continue;
-          bool seen = false;
-          for (std::size_t q = 0; q < n_found && !seen; ++q) seen = found[q] == j;
-          if (seen) continue;
-          if (n_found == max_gathered) return per_segment();
-          found[n_found++] = j;
-        }
-        int i = 0;
-        for (; i < D; ++i) {
-          if (++c[i] <= c1[i]) break;
-          c[i] = c0[i];
-        }
-        if (i == D) break;
+      int i = 0;
+      for (; i < D; ++i) {
+        if (++c[i] <= c1[i]) break;
+        c[i] = c0[i];
       }
+      if (i == D) break;
     }
     if (n_found == 0) return true;
     for (std::size_t k = 1; k < count; ++k) {

@@ -14,24 +14,13 @@ set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sbmpc=${1:-$root/build/release/sbmpc}
 branching=${2:-15}
-[ -x "$sbmpc" ] || { echo "b15_tables.sh: no sbmpc binary at $sbmpc (give its path)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT INT TERM
 
 echo "sbmpc batch, branching B = $branching (files' other settings unchanged), -j 1"
 for family in table-4.3 table-4.4; do
-  mkdir -p "$tmp/$family/in"
-  /usr/bin/python3 - "$root/tests/data/scenarios/$family" "$tmp/$family/in" "$branching" <<'PY'
-import json, pathlib, sys
-src, dst, b = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), int(sys.argv[3])
-for f in sorted(src.glob("*.json")):
-    d = json.loads(f.read_text())
-    d.setdefault("planner", {})["branching"] = b
-    (dst / f.name).write_text(json.dumps(d))
-PY
-  status=0
-  "$sbmpc" -q batch -j 1 --out "$tmp/$family/out" "$tmp/$family/in"/*.json >/dev/null || status=$?
-  [ "$status" -le 1 ] || { echo "b15_tables.sh: sbmpc batch rejected a file of $family (status $status)" >&2; exit 2; }
+  "$root/benchmarks/batch_variant.sh" "$sbmpc" "$root/tests/data/scenarios/$family" "$tmp/$family" \
+    "{\"branching\": $branching}"
   /usr/bin/python3 - "$family" "$tmp/$family/out" <<'PY'
 import json, pathlib, statistics, sys
 family, out = sys.argv[1], pathlib.Path(sys.argv[2])

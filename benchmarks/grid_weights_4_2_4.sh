@@ -14,7 +14,6 @@ set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sbmpc=${1:-$root/build/release/sbmpc}
 budget=${2:-50000}
-[ -x "$sbmpc" ] || { echo "grid_weights_4_2_4.sh: no sbmpc binary at $sbmpc (give its path)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT INT TERM
 py=/usr/bin/python3
@@ -27,21 +26,9 @@ $row
 EOF
   for refine in 5 0; do
     dir="$tmp/$name-$gw-$refine"
-    mkdir -p "$dir/in" "$dir/out"
-    "$py" - "$root/tests/data/scenarios/sec-4.2.4" "$dir/in" "$res" "$psi" "$gw" "$refine" "$budget" <<'PY'
-import json, math, pathlib, sys
-src, dst, res, psi, gw, refine, budget = sys.argv[1:]
-for f in sorted(pathlib.Path(src).glob("*.json")):
-    d = json.loads(f.read_text())
-    p = d.setdefault("planner", {})
-    grid = [float(res)] * 3 + [0.0, 0.0, math.radians(float(psi))]
-    p.update(grid_resolution=grid, g_weight=float(gw), h_weight=1.0,
-             max_refinements=int(refine), max_expansions=int(budget))
-    (pathlib.Path(dst) / f.name).write_text(json.dumps(d))
-PY
-    status=0
-    "$sbmpc" -q batch -j 1 --out "$dir/out" "$dir"/in/*.json >/dev/null 2>&1 || status=$?
-    [ "$status" -le 1 ] || { echo "grid_weights_4_2_4.sh: sbmpc batch failed ($status)" >&2; exit 2; }
+    grid=$("$py" -c "import math, sys; print([$res] * 3 + [0.0, 0.0, math.radians($psi)])")
+    "$root/benchmarks/batch_variant.sh" "$sbmpc" "$root/tests/data/scenarios/sec-4.2.4" "$dir" \
+      "{\"grid_resolution\": $grid, \"g_weight\": $gw, \"h_weight\": 1.0, \"max_refinements\": $refine, \"max_expansions\": $budget}"
     "$py" - "$dir/out" "$name" "$gw" "$refine" <<'PY'
 import json, pathlib, statistics, sys
 out, name, gw, refine = sys.argv[1:]

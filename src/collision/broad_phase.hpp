@@ -10,10 +10,10 @@
 /// exactly. A polyline (path_free: the integration states of a whole edge)
 /// first gathers the items whose inflated AABB meets the polyline's AABB
 /// from the core lists of the cells that AABB covers (in small worlds too:
-/// scanning every item's box instead made Table 4.4 1.5x slower and Table
-/// 4.3 4 %); with none it is free without a narrow-phase call,
-/// otherwise each segment tests only the gathered items whose box meets the
-/// segment's AABB. Cells list items by their index in build()'s input; `ids`
+/// testing every item's box instead made Table 4.4's mean plan 1.06-1.8x
+/// and Table 4.3's median 1.06-1.18x slower); with none it is free without a
+/// narrow-phase call, otherwise each segment tests only the gathered items
+/// whose box meets the segment's AABB. Cells list items by their index in build()'s input; `ids`
 /// maps it to the caller's encoding and `boxes` holds its inflated AABB.
 /// Queries take the narrow phase as a callable and are forced
 /// inline into World's query methods (no virtual or extra calls, as when

@@ -4,9 +4,10 @@
 # row with the row's grid and priority weights written into copies of the
 # files, with refinement (the default, max_refinements 5) and without it
 # (max_refinements 0, the dissertation's search), and prints per row the
-# success rate, the median, mean and slowest planning time (`planning_time_s`)
-# the median expansions and the failures by status. Each plan gets the expansion budget MAX (default
-# 50000); a file that hits it counts as a failure.
+# success rate, the median, mean and slowest planning time (`planning_time_s`;
+# "limit" when a plan hit the budget), the median expansions and the failures
+# by status. Each plan gets the expansion budget MAX (default 50000); a file
+# that hits it counts as a failure (docs/kinematic3d.md used MAX = 1000000).
 #
 # usage: benchmarks/grid_weights_4_2_4.sh [SBMPC] [MAX]
 #   SBMPC  the command-line binary (default: build/release/sbmpc; a Release build)

@@ -13,8 +13,9 @@
 /// testing every item's box instead made Table 4.4's mean plan 1.06-1.8x
 /// and Table 4.3's median 1.06-1.18x slower); with none it is free without a
 /// narrow-phase call, otherwise each segment tests only the gathered items
-/// whose box meets the segment's AABB. Cells list items by their index in build()'s input; `ids`
-/// maps it to the caller's encoding and `boxes` holds its inflated AABB.
+/// whose box meets the segment's AABB. Cells list items by their index in
+/// build()'s input; `ids` maps it to the caller's encoding and `boxes` holds
+/// its inflated AABB.
 /// Queries take the narrow phase as a callable and are forced
 /// inline into World's query methods (no virtual or extra calls, as when
 /// grid and narrow phase were one class); they do not allocate. Private to src/collision.

@@ -12,12 +12,15 @@
 //    (/0, sec. 4.2.2: B = 35) and as terrain (/1, also B = 35), with examples/03's
 //    cliff budget of 800000 expansions; one plan each (tens of seconds and about
 //    3 GB each): time, expansions, status, graph bytes and peak resident memory.
+//  - BM_PlannerOverheadCliff: the fine cliffs' replay floor, the model steps and
+//    collision queries of that plan timed alone (about a minute per row).
 //  - BM_SegmentCliff: one 0.2 m swept-segment query near the cliff for each
 //    representation (the dissertation blamed the 39 spheres for its 117 s).
-// Skip the slow rows with --benchmark_filter=-'GPlusH|CliffFine'.
+// Skip the slow rows with --benchmark_filter=-'GPlusH|CliffFine|OverheadCliff'.
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
+#include "replay_floor.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -159,6 +162,38 @@ void BM_PlanCliffFine(benchmark::State& state) {
                  std::string(sbmpc::to_string(plan.status)) + (own_peak ? "" : ", process peak"));
 }
 BENCHMARK(BM_PlanCliffFine)->DenseRange(0, 1)->Unit(benchmark::kSecond)->Iterations(1);
+
+/// The fine cliffs' floor (benchmarks/replay_floor.hpp): the exact model steps and
+/// collision queries of the BM_PlanCliffFine plan, replayed and timed alone, against that
+/// plan's time (one plan each: about a minute a row). floor_s bounds what this search,
+/// with these settings and expansions, can reach; overhead_pct is the rest's share.
+void BM_PlannerOverheadCliff(benchmark::State& state) {
+  const Case cases[] = {cliff(), cliff_terrain()};
+  Case c = cases[state.range(0)];
+  c.settings.max_expansions = 800000;
+  c.settings.time_limit = 0.0;
+  const Model model;
+  const World world = make_world(c);
+  double plan_s = 0.0;
+  sbmpc_bench::Floor f;
+  for (auto _ : state) {
+    {
+      Planner planner(model, world, c.settings);
+      plan_s = planner.plan(c.problem).planning_time_s;
+    }
+    f = sbmpc_bench::replay_floor(model, world, c.settings, c.problem);
+  }
+  state.counters["planning_time_s"] = plan_s;
+  state.counters["floor_s"] = f.model_s + f.collision_s;
+  state.counters["model_pct"] = 100.0 * f.model_s / plan_s;
+  state.counters["collision_pct"] = 100.0 * f.collision_s / plan_s;
+  state.counters["overhead_pct"] = 100.0 * (plan_s - f.model_s - f.collision_s) / plan_s;
+  state.counters["steps"] = static_cast<double>(f.model_calls);
+  state.counters["queries"] = static_cast<double>(f.queries);
+  state.counters["expansions"] = static_cast<double>(f.expansions);
+  state.SetLabel(c.name);
+}
+BENCHMARK(BM_PlannerOverheadCliff)->DenseRange(0, 1)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_SegmentCliff(benchmark::State& state) {
   const Case cases[] = {cliff(), cliff_box(), cliff_polygon(), cliff_terrain()};

@@ -1,22 +1,27 @@
 // Planner benchmarks on the Table 4.3 family (tests/data/scenarios/table-4.3, 100
-// public scenario files): plan time per scenario (median, mean, p90, worst),
-// expansions per second, and the planner's own overhead, i.e. the share of plan
-// time not spent in model integration or collision queries; and on the Table 4.4
-// family (tests/data/scenarios/table-4.4, 100 files, B = 10): success, median and
-// the two slowest files (BM_PlanTable44, about 10 s an iteration; skip it with
-// --benchmark_filter=-Table44).
+// public scenario files): plan time per scenario (median, mean, p90, worst) and
+// expansions per second; on the Table 4.4 family (tests/data/scenarios/table-4.4,
+// 100 files, B = 10): success, median and the two slowest files (BM_PlanTable44,
+// about 10 s an iteration; skip it with --benchmark_filter=-Table44); and, for
+// Table 4.3, Table 4.4, section 4.2.4 and section 4.3.1 full, the planner's own
+// share of plan time and the replay floor of each family (BM_PlannerOverhead*:
+// the model steps and collision queries of its plans timed alone, so the least
+// a plan of this search can take; benchmarks/replay_floor.hpp). The fine cliffs'
+// rows are bench_kinematic3d's.
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/io/run.hpp>
 #include <sbmpc/io/scenario.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
+#include <sbmpc/models/kinematic3d.hpp>
+#include <sbmpc/models/nps_auv2_full.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
+#include "replay_floor.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -26,37 +31,7 @@
 
 namespace {
 
-using sbmpc::Vec;
 using Model = sbmpc::models::Kinematic2D;
-
-/// Records the arguments of every model derivative call and collision query a plan makes,
-/// so that exactly that work can be timed on its own afterwards.
-struct RecordingModel : Model {
-  mutable std::vector<std::pair<State, Input>>* calls = nullptr;
-  [[nodiscard]] State derivative(const State& x, const Input& u) const {
-    calls->emplace_back(x, u);
-    return Model::derivative(x, u);
-  }
-};
-struct RecordingWorld {
-  const sbmpc::collision::World* world;
-  std::vector<std::pair<Vec<2>, Vec<2>>>* queries;  ///< point (a == b) and segment queries
-  std::vector<Vec<2>>* path_points;                 ///< path_free queries, one after another
-  std::vector<std::size_t>* path_ends;              ///< where each path_free query ends in path_points
-  [[nodiscard]] bool point_free(const Vec<2>& p) const {
-    queries->emplace_back(p, p);
-    return world->point_free(p);
-  }
-  [[nodiscard]] bool segment_free(const Vec<2>& a, const Vec<2>& b) const {
-    queries->emplace_back(a, b);
-    return world->segment_free(a, b);
-  }
-  [[nodiscard]] bool path_free(std::span<const Vec<2>> points) const {  // as the planner asks the World
-    path_points->insert(path_points->end(), points.begin(), points.end());
-    path_ends->push_back(path_points->size());
-    return world->path_free(points);
-  }
-};
 
 /// A Table 4.3 file as the parser typed it: model, problem, settings, world.
 using Case = sbmpc::io::TypedScenario<Model>;
@@ -70,30 +45,34 @@ std::vector<std::filesystem::path> family_files(const char* family) {
   return files;
 }
 
+/// The files of tests/data/scenarios/<family> (sorted) as the parser typed them;
+/// with the wall-clock limit off (time_limit = 0) where `no_time_limit`, so that
+/// the hard files finish on a loaded machine too.
+template <sbmpc::DynamicsModel M>
+std::vector<sbmpc::io::TypedScenario<M>> load_family(const char* family, bool no_time_limit) {
+  std::vector<sbmpc::io::TypedScenario<M>> out;
+  for (const auto& f : family_files(family)) {
+    out.push_back(sbmpc::io::load_scenario(f).as<M>());
+    if (no_time_limit) out.back().settings.time_limit = 0.0;
+  }
+  return out;
+}
+
 const std::vector<Case>& table_4_3() {
-  static const std::vector<Case> cases = [] {
-    std::vector<Case> out;
-    for (const auto& f : family_files("table-4.3")) out.push_back(sbmpc::io::load_scenario(f).as<Model>());
-    return out;
-  }();
+  static const std::vector<Case> cases = load_family<Model>("table-4.3", false);
   return cases;
 }
 
 /// The Table 4.4 files with their own settings (B = 10, grid 0.1 m, f = 0.8 g + h,
-/// refinement on) but the wall-clock limit off (time_limit = 0), so that the hard
-/// files finish on a loaded machine too; and their file names.
+/// refinement on) but no wall-clock limit; and their file names.
 struct Family {
   std::vector<Case> cases;
   std::vector<std::string> names;
 };
 const Family& table_4_4() {
   static const Family family = [] {
-    Family out;
-    for (const auto& f : family_files("table-4.4")) {
-      out.cases.push_back(sbmpc::io::load_scenario(f).as<Model>());
-      out.cases.back().settings.time_limit = 0.0;
-      out.names.push_back(f.filename().string());
-    }
+    Family out{load_family<Model>("table-4.4", true), {}};
+    for (const auto& f : family_files("table-4.4")) out.names.push_back(f.filename().string());
     return out;
   }();
   return family;
@@ -163,57 +142,64 @@ void BM_PlanTable44(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanTable44)->Unit(benchmark::kMillisecond)->Iterations(3)->Arg(0)->Arg(1000);
 
-/// Share of plan time outside model integration and collision queries: each scenario is
-/// planned warm (median of 5), then planned once more recording every model call and
-/// collision query; those exact calls are replayed and timed alone. The planner's own
-/// overhead is plan time minus that floor.
-void BM_PlannerOverheadTable43(benchmark::State& state) {
-  using Clock = std::chrono::steady_clock;
-  const auto& cases = table_4_3();
-  double plan_time = 0.0, model_time = 0.0, query_time = 0.0;
-  std::vector<std::pair<Vec<3>, Vec<2>>> calls;
-  std::vector<std::pair<Vec<2>, Vec<2>>> queries;
-  std::vector<Vec<2>> path_points;
-  std::vector<std::size_t> path_ends;
+/// The planner's own share of plan time, and the floor under each target: every
+/// file is planned warm (median of 5), then once more through a ReplayRecorder,
+/// whose replayed model steps and collision queries (the exact ones of that
+/// plan, timed alone: benchmarks/replay_floor.hpp) are the file's floor. A
+/// planner with no work of its own would still take the floor, so
+/// floor_median_ms / floor_mean_ms / floor_max_ms (over the files) bound what
+/// this search can reach for the family's median / mean / slowest plan. The
+/// shares (model_pct, collision_pct, overhead_pct) are of the summed plan time.
+template <sbmpc::DynamicsModel M>
+void planner_overhead(benchmark::State& state, const std::vector<sbmpc::io::TypedScenario<M>>& cases) {
+  std::vector<double> plan_times(cases.size()), floors(cases.size());
+  double model_time = 0.0, query_time = 0.0;
+  std::size_t model_calls = 0, queries = 0;
   sbmpc::io::ScenarioPlanner planner;
   for (auto _ : state) {
-    for (const auto& c : cases) {
-      const Model& plain = c.model;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const auto& c = cases[i];
       std::vector<double> t;
       for (int k = 0; k < 5; ++k) t.push_back(planner.plan_plan(c).planning_time_s);
-      plan_time += percentile(t, 0.5);
-      calls.clear();
-      queries.clear();
-      path_points.clear();
-      path_ends.clear();
-      RecordingModel model;
-      model.calls = &calls;
-      const RecordingWorld world{c.world.get(), &queries, &path_points, &path_ends};
-      sbmpc::Sbmpo<RecordingModel, RecordingWorld> recorder(model, world, c.settings);
-      const sbmpc::Problem<RecordingModel> pr{c.problem.start, c.problem.goal, c.problem.state_bounds,
-                                              c.problem.input_bounds};
-      benchmark::DoNotOptimize(recorder.plan(pr).cost);
-      const double dt = c.settings.integration_step;
-      auto t0 = Clock::now();
-      for (const auto& [x, u] : calls) {
-        Vec<3> y = sbmpc::integrate_step(plain, sbmpc::Integrator::euler, x, u, dt);
-        benchmark::DoNotOptimize(y);
-      }
-      model_time += std::chrono::duration<double>(Clock::now() - t0).count();
-      std::size_t free_count = 0;
-      t0 = Clock::now();
-      for (const auto& [a, b] : queries) free_count += c.world->segment_free(a, b);
-      for (std::size_t q = 0, begin = 0; q < path_ends.size(); begin = path_ends[q++])
-        free_count += c.world->path_free(std::span<const Vec<2>>(path_points.data() + begin, path_ends[q] - begin));
-      benchmark::DoNotOptimize(free_count);
-      query_time += std::chrono::duration<double>(Clock::now() - t0).count();
+      plan_times[i] = percentile(t, 0.5);
+      const sbmpc_bench::Floor f = sbmpc_bench::replay_floor(c.model, *c.world, c.settings, c.problem);
+      floors[i] = f.model_s + f.collision_s;
+      model_time += f.model_s;
+      query_time += f.collision_s;
+      model_calls += f.model_calls;
+      queries += f.queries;
     }
   }
+  const double plan_time = std::accumulate(plan_times.begin(), plan_times.end(), 0.0);
+  const double n = static_cast<double>(cases.size());
   state.counters["model_pct"] = 100.0 * model_time / plan_time;
   state.counters["collision_pct"] = 100.0 * query_time / plan_time;
   state.counters["overhead_pct"] = 100.0 * (plan_time - model_time - query_time) / plan_time;
+  state.counters["median_ms"] = 1e3 * percentile(plan_times, 0.5);
+  state.counters["mean_ms"] = 1e3 * plan_time / n;
+  state.counters["max_ms"] = 1e3 * percentile(plan_times, 1.0);
+  state.counters["floor_median_ms"] = 1e3 * percentile(floors, 0.5);
+  state.counters["floor_mean_ms"] = 1e3 * std::accumulate(floors.begin(), floors.end(), 0.0) / n;
+  state.counters["floor_max_ms"] = 1e3 * percentile(floors, 1.0);
+  state.counters["ns_per_step"] = 1e9 * model_time / static_cast<double>(model_calls);
+  state.counters["ns_per_query"] = 1e9 * query_time / static_cast<double>(queries);
+}
+void BM_PlannerOverheadTable43(benchmark::State& state) {
+  planner_overhead(state, table_4_3());
+}
+void BM_PlannerOverheadTable44(benchmark::State& state) {
+  planner_overhead(state, table_4_4().cases);
+}
+void BM_PlannerOverheadSec424(benchmark::State& state) {
+  planner_overhead(state, load_family<sbmpc::models::Kinematic3D>("sec-4.2.4", true));
+}
+void BM_PlannerOverheadSec431Full(benchmark::State& state) {
+  planner_overhead(state, load_family<sbmpc::models::NpsAuv2Full>("sec-4.3.1-full", true));
 }
 BENCHMARK(BM_PlannerOverheadTable43)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlannerOverheadTable44)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlannerOverheadSec424)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlannerOverheadSec431Full)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// Expansion throughput on one mid-difficulty scenario with a warm workspace.
 void BM_ExpansionsWarm(benchmark::State& state) {

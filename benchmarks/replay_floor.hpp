@@ -1,0 +1,169 @@
+#pragma once
+// The replay floor of a plan: the exact model integration steps and collision
+// queries one plan asks for, timed on their own. A plan through
+// ReplayRecorder's RecordingModel and RecordingWorld records every derivative
+// call (with its state and input) and every point, segment and path query;
+// each batch of records is replayed and timed alone when a buffer fills, and
+// the rest at finish(), so plans of any size (the cliffs: ~10^8 steps) fit in
+// a few MB. What a plan takes beyond its floor is the planner's own work
+// (search, grid, heap, edges, bounds and cost per step). The replayed calls
+// run faster alone than inside the search (warm caches, predictable branches),
+// so the floor is a lower bound and the planner's share an upper one.
+//
+// Replay: a derivative call is one Euler step x + dt f(x, u) (the planner's
+// integration step; an RK4 step is four such calls), followed by the model's
+// guard valid() where it has one; queries go to the same World.
+#include <benchmark/benchmark.h>
+#include <sbmpc/collision/world.hpp>
+#include <sbmpc/core/core.hpp>
+
+#include <chrono>
+#include <cstddef>
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace sbmpc_bench {
+
+template <sbmpc::DynamicsModel M>
+class ReplayRecorder {
+ public:
+  static constexpr int D = M::position_dim;
+  using State = sbmpc::StateOf<M>;
+  using Input = sbmpc::InputOf<M>;
+  using Position = sbmpc::Vec<D>;
+
+  /// The model as the planner sees it: M, recording each derivative call.
+  struct RecordingModel : M {
+    ReplayRecorder* recorder = nullptr;
+    [[nodiscard]] State derivative(const State& x, const Input& u) const {
+      recorder->calls_.emplace_back(x, u);
+      if (recorder->calls_.size() == batch) recorder->replay_model();
+      return M::derivative(x, u);
+    }
+  };
+  /// The world as the planner sees it, recording each query.
+  struct RecordingWorld {
+    ReplayRecorder* recorder = nullptr;
+    [[nodiscard]] bool point_free(const Position& p) const {
+      recorder->queries_.emplace_back(p, p);
+      if (recorder->queries_.size() == batch) recorder->replay_queries();
+      return recorder->world_->point_free(p);
+    }
+    [[nodiscard]] bool segment_free(const Position& a, const Position& b) const {
+      recorder->queries_.emplace_back(a, b);
+      if (recorder->queries_.size() == batch) recorder->replay_queries();
+      return recorder->world_->segment_free(a, b);
+    }
+    [[nodiscard]] bool path_free(std::span<const Position> points) const {
+      recorder->path_points_.insert(recorder->path_points_.end(), points.begin(), points.end());
+      recorder->path_ends_.push_back(recorder->path_points_.size());
+      const bool free = recorder->world_->path_free(points);
+      if (recorder->path_ends_.size() == batch) recorder->replay_queries();
+      return free;
+    }
+  };
+
+  ReplayRecorder(const M& model, const sbmpc::collision::World& world, double integration_step)
+      : model_(model), world_(&world), dt_(integration_step), recording_model_{model, this}, recording_world_{this} {
+    calls_.reserve(batch);
+    queries_.reserve(batch);
+    path_ends_.reserve(batch);
+  }
+  ReplayRecorder(const ReplayRecorder&) = delete;
+  ReplayRecorder& operator=(const ReplayRecorder&) = delete;
+
+  [[nodiscard]] const RecordingModel& model() const { return recording_model_; }
+  [[nodiscard]] const RecordingWorld& world() const { return recording_world_; }
+
+  /// The problem for a planner over RecordingModel (the same fields).
+  [[nodiscard]] static sbmpc::Problem<RecordingModel> problem(const sbmpc::Problem<M>& p) {
+    sbmpc::Problem<RecordingModel> out;
+    out.start = p.start;
+    out.goal = p.goal;
+    out.state_bounds = p.state_bounds;
+    out.input_bounds = p.input_bounds;
+    out.start_time = p.start_time;
+    out.input_change = p.input_change;
+    out.start_input = p.start_input;
+    return out;
+  }
+
+  /// Replays what is still buffered; afterwards model_s() and collision_s() are the plan's.
+  void finish() {
+    replay_model();
+    replay_queries();
+  }
+  [[nodiscard]] double model_s() const { return model_s_; }
+  [[nodiscard]] double collision_s() const { return collision_s_; }
+  [[nodiscard]] std::size_t model_calls() const { return model_calls_; }
+  [[nodiscard]] std::size_t queries() const { return query_count_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::size_t batch = std::size_t{1} << 16;
+
+  void replay_model() {
+    const auto t0 = Clock::now();
+    for (const auto& [x, u] : calls_) {
+      const State y = sbmpc::integrate_step(model_, sbmpc::Integrator::euler, x, u, dt_);
+      benchmark::DoNotOptimize(y);
+      if constexpr (sbmpc::GuardedModel<M>) {
+        const bool ok = model_.valid(y);
+        benchmark::DoNotOptimize(ok);
+      }
+    }
+    model_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    model_calls_ += calls_.size();
+    calls_.clear();
+  }
+  void replay_queries() {
+    std::size_t free_count = 0;
+    const auto t0 = Clock::now();
+    for (const auto& [a, b] : queries_) free_count += world_->segment_free(a, b);
+    for (std::size_t q = 0, begin = 0; q < path_ends_.size(); begin = path_ends_[q++])
+      free_count += world_->path_free(std::span<const Position>(path_points_.data() + begin, path_ends_[q] - begin));
+    benchmark::DoNotOptimize(free_count);
+    collision_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    query_count_ += queries_.size() + path_ends_.size();
+    queries_.clear();
+    path_points_.clear();
+    path_ends_.clear();
+  }
+
+  M model_;
+  const sbmpc::collision::World* world_;
+  double dt_;
+  RecordingModel recording_model_;
+  RecordingWorld recording_world_;
+  std::vector<std::pair<State, Input>> calls_;
+  std::vector<std::pair<Position, Position>> queries_;  ///< point (a == b) and segment queries
+  std::vector<Position> path_points_;                   ///< path_free queries, one after another
+  std::vector<std::size_t> path_ends_;                  ///< where each path_free query ends in path_points_
+  double model_s_ = 0.0, collision_s_ = 0.0;
+  std::size_t model_calls_ = 0, query_count_ = 0;
+};
+
+/// One plan of `problem` through a ReplayRecorder: the plan (over the recording
+/// types) and its replayed model and collision times.
+struct Floor {
+  double model_s = 0.0;
+  double collision_s = 0.0;
+  std::size_t model_calls = 0;
+  std::size_t queries = 0;
+  std::size_t expansions = 0;
+};
+template <sbmpc::DynamicsModel M>
+[[nodiscard]] Floor replay_floor(const M& model, const sbmpc::collision::World& world,
+                                 const sbmpc::Settings<M::state_dim>& settings, const sbmpc::Problem<M>& problem) {
+  using Recorder = ReplayRecorder<M>;
+  Recorder recorder(model, world, settings.integration_step);
+  sbmpc::Sbmpo<typename Recorder::RecordingModel, typename Recorder::RecordingWorld> planner(recorder.model(),
+                                                                                             recorder.world(), settings);
+  const auto plan = planner.plan(Recorder::problem(problem));
+  benchmark::DoNotOptimize(plan.cost);
+  recorder.finish();
+  return {recorder.model_s(), recorder.collision_s(), recorder.model_calls(), recorder.queries(), plan.expansions};
+}
+
+}  // namespace sbmpc_bench

@@ -2,13 +2,14 @@
 // The replay floor of a plan: the exact model integration steps and collision
 // queries one plan asks for, timed on their own. A plan through
 // ReplayRecorder's RecordingModel and RecordingWorld records every derivative
-// call (with its state and input) and every point, segment and path query;
-// each batch of records is replayed and timed alone when a buffer fills, and
-// the rest at finish(), so plans of any size (the cliffs: ~10^8 steps) fit in
-// a few MB. What a plan takes beyond its floor is the planner's own work
-// (search, grid, heap, edges, bounds and cost per step). The replayed calls
-// run faster alone than inside the search (warm caches, predictable branches),
-// so the floor is a lower bound and the planner's share an upper one.
+// call (with its state and input) and every point, segment and path query.
+// Each batch of records is replayed alone when a buffer fills (the rest at
+// finish()), three times, and the fastest pass counts; so plans of any size
+// (the cliffs: ~10^8 steps) fit in a few MB, and timer noise stays out. What a
+// plan takes beyond its floor is the planner's own work (search, grid, heap,
+// edges, bounds and cost per step). The replayed calls run faster alone than
+// inside the search (warm caches, trained branches), so the floor is a lower
+// bound and the planner's share an upper one.
 //
 // Replay: a derivative call is one Euler step x + dt f(x, u) (the planner's
 // integration step; an RK4 step is four such calls), followed by the model's
@@ -17,6 +18,7 @@
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <span>
@@ -102,29 +104,41 @@ class ReplayRecorder {
  private:
   using Clock = std::chrono::steady_clock;
   static constexpr std::size_t batch = std::size_t{1} << 16;
+  /// Each batch is replayed this many times and the fastest counts (timer and scheduling noise out).
+  static constexpr int replays = 3;
 
   void replay_model() {
-    const auto t0 = Clock::now();
-    for (const auto& [x, u] : calls_) {
-      const State y = sbmpc::integrate_step(model_, sbmpc::Integrator::euler, x, u, dt_);
-      benchmark::DoNotOptimize(y);
-      if constexpr (sbmpc::GuardedModel<M>) {
-        const bool ok = model_.valid(y);
-        benchmark::DoNotOptimize(ok);
+    double best = 0.0;
+    for (int r = 0; r < replays; ++r) {
+      const auto t0 = Clock::now();
+      for (const auto& [x, u] : calls_) {
+        const State y = sbmpc::integrate_step(model_, sbmpc::Integrator::euler, x, u, dt_);
+        benchmark::DoNotOptimize(y);
+        if constexpr (sbmpc::GuardedModel<M>) {
+          const bool ok = model_.valid(y);
+          benchmark::DoNotOptimize(ok);
+        }
       }
+      const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+      best = r == 0 ? t : std::min(best, t);
     }
-    model_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    model_s_ += best;
     model_calls_ += calls_.size();
     calls_.clear();
   }
   void replay_queries() {
-    std::size_t free_count = 0;
-    const auto t0 = Clock::now();
-    for (const auto& [a, b] : queries_) free_count += world_->segment_free(a, b);
-    for (std::size_t q = 0, begin = 0; q < path_ends_.size(); begin = path_ends_[q++])
-      free_count += world_->path_free(std::span<const Position>(path_points_.data() + begin, path_ends_[q] - begin));
-    benchmark::DoNotOptimize(free_count);
-    collision_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    double best = 0.0;
+    for (int r = 0; r < replays; ++r) {
+      std::size_t free_count = 0;
+      const auto t0 = Clock::now();
+      for (const auto& [a, b] : queries_) free_count += world_->segment_free(a, b);
+      for (std::size_t q = 0, begin = 0; q < path_ends_.size(); begin = path_ends_[q++])
+        free_count += world_->path_free(std::span<const Position>(path_points_.data() + begin, path_ends_[q] - begin));
+      benchmark::DoNotOptimize(free_count);
+      const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+      best = r == 0 ? t : std::min(best, t);
+    }
+    collision_s_ += best;
     query_count_ += queries_.size() + path_ends_.size();
     queries_.clear();
     path_points_.clear();

@@ -181,6 +181,10 @@ void planner_overhead(benchmark::State& state, const std::vector<sbmpc::io::Type
   state.counters["floor_median_ms"] = 1e3 * percentile(floors, 0.5);
   state.counters["floor_mean_ms"] = 1e3 * std::accumulate(floors.begin(), floors.end(), 0.0) / n;
   state.counters["floor_max_ms"] = 1e3 * percentile(floors, 1.0);
+  // A check on the replay: no file's floor can exceed its own plan time.
+  std::size_t above = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) above += floors[i] > plan_times[i] ? 1 : 0;
+  state.counters["files_floor_above_plan"] = static_cast<double>(above);
   state.counters["ns_per_step"] = 1e9 * model_time / static_cast<double>(model_calls);
   state.counters["ns_per_query"] = 1e9 * query_time / static_cast<double>(queries);
 }

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
       const io::Scenario sc = io::make_scenario(s);
       ex::plot_run(sc, io::run_scenario(sc), out, "unknown_obstacles", "every sphere hidden until within 5 m");
     }
+    ex::progress("scenario", n + 1, count);
   }
   std::printf("Unknown obstacles (all %d spheres hidden, sensing 5 m), %d scenarios (seeds %llu-%llu)\n\n",
               field.spheres, count, static_cast<unsigned long long>(seed),

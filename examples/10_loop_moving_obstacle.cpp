@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
       ex::plot_run(sc, io::run_scenario(sc, snapshot), out, "snapshot", "snapshot: " + s.info.name);
       plotted = true;
     }
+    ex::progress("scenario", n + 1, count);
   }
   std::printf("A sphere crossing the path, %d scenarios (seeds %llu-%llu), no current, no hidden obstacles\n\n", count,
               static_cast<unsigned long long>(seed), static_cast<unsigned long long>(seed + count - 1));

@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
       ex::plot_run(sc, io::run_scenario(sc, naive), out, "naive", "naive loop");
       ex::plot_run(sc, io::run_scenario(sc, robust), out, "robust", "robust loop (default)");
     }
+    ex::progress("scenario", n + 1, count);
   }
   std::printf("Closed loop on %d unseen loop-2d-like scenarios (seeds %llu-%llu), control period 1 s\n\n", count,
               static_cast<unsigned long long>(seed), static_cast<unsigned long long>(seed + count - 1));

@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
         ex::plot_run(sc, io::run_scenario(sc, base), out, "sec_4_3_1_full_plant_current", "decoupled plans, full plant, current");
       }
     }
+    ex::progress("scenario", n + 1, count);
   }
   std::printf("Section 4.3.1 field, %d scenarios, current %.2f m/s (random horizontal direction), control period 10 s\n\n",
               count, current);

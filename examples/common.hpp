@@ -61,6 +61,13 @@ namespace sbmpc::examples {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
+// ---- progress --------------------------------------------------------------------
+
+/// A long run's progress on stderr, rewritten in place: "  LABEL k/n", a newline after the last.
+inline void progress(const char* label, int k, int n) {
+  std::fprintf(stderr, "\r  %s %d/%d%s", label, k, n, k == n ? "\n" : "");
+}
+
 // ---- command line ----------------------------------------------------------------
 
 /// A whole string as a number of type T (no sign for unsigned types, no trailing text).

@@ -23,6 +23,7 @@
 #include "replay_floor.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <numeric>
 #include <optional>
@@ -115,6 +116,16 @@ void BM_PlanCliffCoarse(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanCliffCoarse)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+/// The fine cliff i (0: 39 spheres, 1: terrain) with its own settings, examples/03's
+/// budget of 800000 expansions and no wall-clock limit.
+Case fine_cliff(std::int64_t i) {
+  const Case cases[] = {cliff(), cliff_terrain()};
+  Case c = cases[i];
+  c.settings.max_expansions = 800000;
+  c.settings.time_limit = 0.0;
+  return c;
+}
+
 /// The cliff at grid 0.1 m, one plan from a new planner: /0 the 39 spheres with B = 35
 /// (sec. 4.2.2, the dissertation's 117.02 s row), /1 the cliff as terrain; the cases'
 /// own settings (examples/03_sec_4_2_scenarios.hpp: grid 0.1 m in position, T = 0.1 s,
@@ -128,10 +139,7 @@ BENCHMARK(BM_PlanCliffCoarse)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->
 /// Where that reset fails the label says "process peak": the figure is then the
 /// lifetime peak of the process (run the row alone, --benchmark_filter=BM_PlanCliffFine/1).
 void BM_PlanCliffFine(benchmark::State& state) {
-  const Case cases[] = {cliff(), cliff_terrain()};
-  Case c = cases[state.range(0)];
-  c.settings.max_expansions = 800000;
-  c.settings.time_limit = 0.0;
+  const Case c = fine_cliff(state.range(0));
   const bool own_peak = sbmpc_bench::reset_peak_rss();
   const std::size_t rss_start = sbmpc_bench::rss_bytes();
   const Model model;
@@ -168,10 +176,7 @@ BENCHMARK(BM_PlanCliffFine)->DenseRange(0, 1)->Unit(benchmark::kSecond)->Iterati
 /// plan's time (one plan each: about a minute a row). floor_s bounds what this search,
 /// with these settings and expansions, can reach; overhead_pct is the rest's share.
 void BM_PlannerOverheadCliff(benchmark::State& state) {
-  const Case cases[] = {cliff(), cliff_terrain()};
-  Case c = cases[state.range(0)];
-  c.settings.max_expansions = 800000;
-  c.settings.time_limit = 0.0;
+  const Case c = fine_cliff(state.range(0));
   const Model model;
   const World world = make_world(c);
   double plan_s = 0.0;

@@ -45,13 +45,14 @@ std::vector<std::filesystem::path> family_files(const char* family) {
   return files;
 }
 
-/// The files of tests/data/scenarios/<family> (sorted) as the parser typed them;
-/// with the wall-clock limit off (time_limit = 0) where `no_time_limit`, so that
-/// the hard files finish on a loaded machine too.
+/// Scenario `files` as the parser typed them; with the wall-clock limit off
+/// (time_limit = 0) where `no_time_limit`, so that the hard files finish on a
+/// loaded machine too.
 template <sbmpc::DynamicsModel M>
-std::vector<sbmpc::io::TypedScenario<M>> load_family(const char* family, bool no_time_limit) {
+std::vector<sbmpc::io::TypedScenario<M>> load_family(const std::vector<std::filesystem::path>& files,
+                                                     bool no_time_limit) {
   std::vector<sbmpc::io::TypedScenario<M>> out;
-  for (const auto& f : family_files(family)) {
+  for (const auto& f : files) {
     out.push_back(sbmpc::io::load_scenario(f).as<M>());
     if (no_time_limit) out.back().settings.time_limit = 0.0;
   }
@@ -59,7 +60,7 @@ std::vector<sbmpc::io::TypedScenario<M>> load_family(const char* family, bool no
 }
 
 const std::vector<Case>& table_4_3() {
-  static const std::vector<Case> cases = load_family<Model>("table-4.3", false);
+  static const std::vector<Case> cases = load_family<Model>(family_files("table-4.3"), false);
   return cases;
 }
 
@@ -71,8 +72,9 @@ struct Family {
 };
 const Family& table_4_4() {
   static const Family family = [] {
-    Family out{load_family<Model>("table-4.4", true), {}};
-    for (const auto& f : family_files("table-4.4")) out.names.push_back(f.filename().string());
+    const auto files = family_files("table-4.4");
+    Family out{load_family<Model>(files, true), {}};
+    for (const auto& f : files) out.names.push_back(f.filename().string());
     return out;
   }();
   return family;
@@ -195,10 +197,10 @@ void BM_PlannerOverheadTable44(benchmark::State& state) {
   planner_overhead(state, table_4_4().cases);
 }
 void BM_PlannerOverheadSec424(benchmark::State& state) {
-  planner_overhead(state, load_family<sbmpc::models::Kinematic3D>("sec-4.2.4", true));
+  planner_overhead(state, load_family<sbmpc::models::Kinematic3D>(family_files("sec-4.2.4"), true));
 }
 void BM_PlannerOverheadSec431Full(benchmark::State& state) {
-  planner_overhead(state, load_family<sbmpc::models::NpsAuv2Full>("sec-4.3.1-full", true));
+  planner_overhead(state, load_family<sbmpc::models::NpsAuv2Full>(family_files("sec-4.3.1-full"), true));
 }
 BENCHMARK(BM_PlannerOverheadTable43)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlannerOverheadTable44)->Unit(benchmark::kMillisecond)->Iterations(1);

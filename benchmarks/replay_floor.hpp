@@ -48,13 +48,11 @@ class ReplayRecorder {
   struct RecordingWorld {
     ReplayRecorder* recorder = nullptr;
     [[nodiscard]] bool point_free(const Position& p) const {
-      recorder->queries_.emplace_back(p, p);
-      if (recorder->queries_.size() == batch) recorder->replay_queries();
+      recorder->record_query(p, p);
       return recorder->world_->point_free(p);
     }
     [[nodiscard]] bool segment_free(const Position& a, const Position& b) const {
-      recorder->queries_.emplace_back(a, b);
-      if (recorder->queries_.size() == batch) recorder->replay_queries();
+      recorder->record_query(a, b);
       return recorder->world_->segment_free(a, b);
     }
     [[nodiscard]] bool path_free(std::span<const Position> points) const {
@@ -107,6 +105,10 @@ class ReplayRecorder {
   /// Each batch is replayed this many times and the fastest counts (timer and scheduling noise out).
   static constexpr int replays = 3;
 
+  void record_query(const Position& a, const Position& b) {
+    queries_.emplace_back(a, b);
+    if (queries_.size() == batch) replay_queries();
+  }
   void replay_model() {
     double best = 0.0;
     for (int r = 0; r < replays; ++r) {
@@ -158,8 +160,8 @@ class ReplayRecorder {
   std::size_t model_calls_ = 0, query_count_ = 0;
 };
 
-/// One plan of `problem` through a ReplayRecorder: the plan (over the recording
-/// types) and its replayed model and collision times.
+/// What replay_floor() measured of one plan: its replayed model and collision
+/// times, the calls they replayed, and the plan's expansions.
 struct Floor {
   double model_s = 0.0;
   double collision_s = 0.0;
@@ -167,6 +169,7 @@ struct Floor {
   std::size_t queries = 0;
   std::size_t expansions = 0;
 };
+/// Plans `problem` once through a ReplayRecorder and returns its Floor.
 template <sbmpc::DynamicsModel M>
 [[nodiscard]] Floor replay_floor(const M& model, const sbmpc::collision::World& world,
                                  const sbmpc::Settings<M::state_dim>& settings, const sbmpc::Problem<M>& problem) {

@@ -46,8 +46,9 @@ TEST_CASE("one node per cell; only occupied cells stored; growth keeps entries",
     CHECK(oracle.at(cells.at(n)) == n);
   });
   CHECK(visited == oracle.size());
-  // 8-byte slots at a load between 1/4 and 1/2 once grown: at most 32 bytes per cell.
-  CHECK(g.memory_bytes() <= 32 * g.size());
+  // 8-byte slots at a load between 1/4 and 1/2 once grown, plus the occupied slots'
+  // 4-byte indices (capacity at most twice the cells): at most 40 bytes per cell.
+  CHECK(g.memory_bytes() <= 40 * g.size());
   // likely_node (the search's prefetch guess) is the cell's own node when it sits in its
   // home slot, most of them at this load; any other guess has the cell's 32 hash bits.
   std::size_t home = 0;
@@ -61,6 +62,20 @@ TEST_CASE("one node per cell; only occupied cells stored; growth keeps entries",
   g.clear();
   CHECK(g.size() == 0);
   CHECK(g.find(oracle.begin()->first, cell_of_node) == StateGrid<2>::npos);
+  // clear() resets only the slots it knows occupied: every cell stored (before and
+  // after the table grew) must be gone, and a refill after it behaves as a new grid.
+  for (const auto& [c, n] : oracle) REQUIRE(g.find(c, cell_of_node) == StateGrid<2>::npos);
+  std::size_t left = 0;
+  g.for_each([&](std::uint32_t) { ++left; });
+  CHECK(left == 0);
+  std::map<StateGrid<2>::Cell, std::uint32_t> refill;
+  for (std::uint32_t i = 0; i < 3000; ++i) {
+    const auto got = g.find_or_insert(cells[i], i, cell_of_node);
+    REQUIRE(got == refill.emplace(cells[i], i).first->second);
+  }
+  CHECK(g.size() == refill.size());
+  g.clear();
+  for (const auto& [c, n] : refill) REQUIRE(g.find(c, cell_of_node) == StateGrid<2>::npos);
 }
 
 TEST_CASE("cells whose stored hash bits collide stay distinct", "[grid]") {

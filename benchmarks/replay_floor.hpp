@@ -13,12 +13,18 @@
 //
 // Replay: a derivative call is one Euler step x + dt f(x, u) (the planner's
 // integration step; an RK4 step is four such calls), followed by the model's
-// guard valid() where it has one; queries go to the same World.
+// guard valid() where it has one; queries go to the same World. For a model
+// with a lane derivative (sbmpc::LaneDerivativeModel: the search integrates two
+// samples in lockstep) the calls are replayed two at a time in Lanes<2>, as
+// the search takes them. (RecordingModel's derivative() hides M's lane one, so
+// the recorded plan takes one rollout at a time: the same plan, bit for bit,
+// and every step recorded.)
 #include <benchmark/benchmark.h>
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <span>
@@ -113,7 +119,31 @@ class ReplayRecorder {
     double best = 0.0;
     for (int r = 0; r < replays; ++r) {
       const auto t0 = Clock::now();
-      for (const auto& [x, u] : calls_) {
+      std::size_t i = 0;
+      if constexpr (sbmpc::LaneDerivativeModel<M>) {
+        using L = sbmpc::Lanes<2>;
+        for (; i + 1 < calls_.size(); i += 2) {
+          const auto& [xa, ua] = calls_[i];
+          const auto& [xb, ub] = calls_[i + 1];
+          std::array<L, M::state_dim> x;
+          std::array<L, M::input_dim> u;
+          for (int j = 0; j < M::state_dim; ++j) {
+            const double v[2] = {xa[j], xb[j]};
+            x[static_cast<std::size_t>(j)] = L::load(v);
+          }
+          for (int j = 0; j < M::input_dim; ++j) {
+            const double v[2] = {ua[j], ub[j]};
+            u[static_cast<std::size_t>(j)] = L::load(v);
+          }
+          const auto d = model_.derivative(x, u);
+          for (std::size_t j = 0; j < x.size(); ++j) {
+            const L y = x[j] + dt_ * d[j];
+            benchmark::DoNotOptimize(y);
+          }
+        }
+      }
+      for (; i < calls_.size(); ++i) {
+        const auto& [x, u] = calls_[i];
         const State y = sbmpc::integrate_step(model_, sbmpc::Integrator::euler, x, u, dt_);
         benchmark::DoNotOptimize(y);
         if constexpr (sbmpc::GuardedModel<M>) {

@@ -26,7 +26,10 @@ endfunction()
 
 sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_search.cpp alloc_counter.cpp)
 sbmpc_add_test(test_replay_exact CORE test_replay_exact.cpp)
-sbmpc_add_test(test_models CORE test_kinematic2d.cpp test_sin_cos.cpp)
+sbmpc_add_test(test_models CORE test_kinematic2d.cpp test_sin_cos.cpp test_lanes.cpp)
+# The lanes once more with their portable loops (what a target without SSE2 compiles).
+sbmpc_add_test(test_lanes_portable CORE test_lanes.cpp)
+target_compile_definitions(test_lanes_portable PRIVATE SBMPC_NO_SIMD)
 sbmpc_add_test(test_collision test_collision.cpp)
 sbmpc_add_test(test_path_query test_path_query.cpp)
 # The world's lazy builds raced by threads, on its own for the tsan preset (label `concurrency`).

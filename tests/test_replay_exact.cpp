@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,11 @@ using sbmpc::Vec;
 
 namespace {
 
-/// Wraps BruteForceBalls and records every segment the planner asks about.
-template <int P>
+/// Wraps BruteForceBalls and records every segment the planner asks about. With
+/// ByPath it also answers path_free() (each segment of the polyline, recorded), so
+/// the planner checks an edge's segments a chunk at a time and, for a model with a
+/// lane derivative (Kinematic2D), integrates its samples in lockstep (lane rollouts).
+template <int P, bool ByPath = false>
 struct RecordingBalls {
   const BruteForceBalls<P>* inner = nullptr;
   mutable std::vector<std::array<double, 2 * P>> segments;
@@ -40,8 +44,18 @@ struct RecordingBalls {
     segments.push_back(k);
     return inner->segment_free(a, b);
   }
+  [[nodiscard]] bool path_free(std::span<const Vec<P>> points) const
+    requires ByPath
+  {
+    bool free = true;
+    for (std::size_t i = 1; i < points.size(); ++i) free = segment_free(points[i - 1], points[i]) && free;
+    return free;
+  }
 };
 static_assert(sbmpc::CollisionChecker<RecordingBalls<2>, 2> && sbmpc::CollisionChecker<RecordingBalls<3>, 3>);
+static_assert(!sbmpc::PathCollisionChecker<RecordingBalls<2>, 2> && sbmpc::PathCollisionChecker<RecordingBalls<2, true>, 2>);
+static_assert(sbmpc::Sbmpo<sbmpc::models::Kinematic2D, RecordingBalls<2, true>>::lane_rollouts &&
+              !sbmpc::Sbmpo<sbmpc::models::Kinematic2D, RecordingBalls<2>>::lane_rollouts);
 
 /// One integration step, a second implementation of integrate.hpp's formulas:
 /// explicit loops over the coordinates, same operation order (bit-exact).
@@ -79,9 +93,9 @@ struct Totals {
 /// control boundary k (bit for bit), the trajectory equal to the replay, every replayed
 /// segment among those the search collision-checked and free by brute force, bounds,
 /// guard, goal entered at the last step only, cost == path length (distance cost).
-template <class M>
+template <class M, class Rec>
 void require_exact(const M& m, const BruteForceBalls<M::position_dim>& world,
-                   const RecordingBalls<M::position_dim>& rec, const sbmpc::Problem<M>& pr,
+                   const Rec& rec, const sbmpc::Problem<M>& pr,
                    const sbmpc::Settings<M::state_dim>& s, const sbmpc::Plan<M::state_dim, M::input_dim>& plan) {
   constexpr int S = M::state_dim;
   constexpr int P = M::position_dim;
@@ -141,11 +155,11 @@ void require_exact(const M& m, const BruteForceBalls<M::position_dim>& world,
 
 /// Plan, then add a ball on the path (on_world_changed + replan), then remove one
 /// (on_world_changed + replan); every successful plan must replay exactly.
-template <class M>
+template <class M, bool ByPath = false>
 Totals run_scene(const M& m, sbmpc::Settings<M::state_dim> s, const sbmpc::Problem<M>& pr,
                  BruteForceBalls<M::position_dim> world, double reach, double added_radius) {
   constexpr int P = M::position_dim;
-  using Rec = RecordingBalls<P>;
+  using Rec = RecordingBalls<P, ByPath>;
   Totals t;
   s.time_limit = 0.0;  // budgets in expansions only
   Rec rec{&world, {}};
@@ -206,6 +220,16 @@ TEST_CASE("replay exact: Kinematic2D node states are the re-integrated states", 
   const Totals t = run_scene(m, s, pr, world, 2.5, 0.7);
   CHECK(t.plans == 3);
   CHECK(t.state_changes > 0);
+  // The same scene checked by path: with Euler the search integrates its samples in
+  // lockstep (lane rollouts), whose states must replay just as exactly. Branching 10
+  // and 7 (lane groups and a sample left over), 100 steps per edge (chunks of 4 to 64).
+  const int branching = GENERATE(10, 7);
+  const double dt = GENERATE(0.1, 0.01);
+  INFO("by path, branching " << branching << ", integration step " << dt);
+  s.branching = branching;
+  s.integration_step = dt;
+  const Totals tp = run_scene<sbmpc::models::Kinematic2D, true>(m, s, pr, world, 2.5, 0.7);
+  CHECK(tp.plans == 3);
 }
 
 TEST_CASE("replay exact: Kinematic3D node states are the re-integrated states", "[replay][exact][kinematic3d]") {

@@ -22,11 +22,18 @@
 ///    dissertation's "grid 0.1 m"): which coordinates are gridded and how;
 ///  - `Settings<state_dim> default_settings() const;` the model's planner tuning
 ///    (Table 4.2 for the kinematic models, Table 4.7 for NPS AUV II), grid included;
-///  - `static constexpr std::string_view name;` the model's name in scenario files.
+///  - `static constexpr std::string_view name;` the model's name in scenario files;
+///  - `template <class T> std::array<T, state_dim> derivative(const std::array<T, state_dim>& x,
+///    const std::array<T, input_dim>& u) const;` the same dynamics for T = Lanes<W>
+///    (W states at once, coordinate by coordinate) with `static constexpr int position_at`
+///    (position(x) is the state slice from there): the search then integrates W
+///    samples in lockstep (LaneDerivativeModel; its lanes must equal derivative() bit for bit).
 /// Models are immutable during planning and must be safe to call from
 /// several threads when several planners share one model.
+#include <sbmpc/base/lanes.hpp>
 #include <sbmpc/base/types.hpp>
 
+#include <array>
 #include <concepts>
 
 namespace sbmpc {
@@ -57,6 +64,18 @@ concept DiscreteStepModel = DynamicsModel<M> && requires(const M& m, const State
                                                          const InputOf<M>& u, double dt) {
   { m.step(x, u, dt) } -> std::convertible_to<StateOf<M>>;
 };
+
+/// A model whose derivative also takes Lanes<2> (two states, coordinate by
+/// coordinate), with the same arithmetic lane by lane as derivative(), and whose
+/// position is the state slice [position_at, position_at + position_dim): the
+/// search integrates several samples from one node in lockstep (forward Euler).
+template <class M>
+concept LaneDerivativeModel =
+    DynamicsModel<M> && requires(const M& m, const std::array<Lanes<2>, M::state_dim>& x,
+                                 const std::array<Lanes<2>, M::input_dim>& u) {
+      { m.derivative(x, u) } -> std::same_as<std::array<Lanes<2>, M::state_dim>>;
+      { M::position_at } -> std::convertible_to<int>;
+    } && (M::position_at >= 0) && (M::position_at + M::position_dim <= M::state_dim);
 
 /// A model with an extra state-validity guard.
 template <class M>

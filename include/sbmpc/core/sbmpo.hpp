@@ -72,6 +72,7 @@
 /// and reused by the next plan(): no allocation per expansion once warm.
 /// One planner per thread; models and checkers may be shared between planners.
 #include <sbmpc/base/collision.hpp>
+#include <sbmpc/base/lanes.hpp>
 #include <sbmpc/base/prefetch.hpp>
 #include <sbmpc/base/problem.hpp>
 #include <sbmpc/core/cost.hpp>
@@ -121,6 +122,12 @@ class Sbmpo {
   /// True when an edge's swept segments are checked with one path_free() call
   /// (PathCollisionChecker, not timed) rather than one segment_free() per step.
   static constexpr bool by_path = !timed && PathCollisionChecker<Checker, P>;
+  /// True when an expansion integrates `lane_width` samples at once in lockstep
+  /// (rollout_lanes(); with forward Euler, checked at run time): a model with a
+  /// lane derivative, no guard or discrete step, path queries, the distance cost.
+  static constexpr bool lane_rollouts = LaneDerivativeModel<M> && !GuardedModel<M> && !DiscreteStepModel<M> &&
+                                        by_path && std::same_as<Cost, DistanceCost>;
+  static constexpr int lane_width = 2;
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
   /// \param settings an empty grid_resolution takes the model's grid (default_settings(model)).
@@ -562,7 +569,7 @@ class Sbmpo {
     // must fit an edge into the goal's code: validate() guarantees it (< 2 x 10^7 < 2^25).
     if ((static_cast<std::uint64_t>(sample_ceiling()) << steps_bits_) > (std::uint64_t{1} << goal_code_bits))
       throw ProblemError("control_period", "too many integration steps per control period for the edge encoding");
-    if constexpr (by_path) edge_path_.resize(path_chunk + 1);
+    if constexpr (by_path) edge_path_.resize((lane_rollouts ? lane_width : 1) * (path_chunk + 1));  // a chunk per lane
     nodes_.clear();
     edges_.clear();
     // A new planner makes room for a typical search at once: growing the pools by doubling
@@ -912,6 +919,107 @@ class Sbmpo {
     return r;
   }
 
+  /// rollout<Integrator::euler>() of lane_width inputs u[0..lane_width) from the same
+  /// state, in lockstep (lane_rollouts): each lane does the scalar rollout's
+  /// arithmetic in its order (the Euler step, bounds, distance cost, extent, goal
+  /// test, the same chunks of path queries), so out[l] is rollout(x0, t0, u[l]) bit
+  /// for bit; a lane that ends (goal, bounds, a blocked chunk) drops out, the others go on.
+  void rollout_lanes(const State& x0, double t0, const Input* u, Rollout* out) const
+    requires lane_rollouts
+  {
+    constexpr int W = lane_width;
+    using L = Lanes<W>;
+    constexpr std::size_t stride = path_chunk + 1;  // lane l's unchecked positions: edge_path_[l * stride ..]
+    const double dt = settings_.integration_step;
+    std::array<L, S> x;
+    for (int i = 0; i < S; ++i) x[i] = L::broadcast(x0[i]);
+    std::array<L, I> ul;
+    for (int j = 0; j < I; ++j) {
+      double v[W];
+      for (int l = 0; l < W; ++l) v[l] = u[l][j];
+      ul[j] = L::load(v);
+    }
+    const Position p0 = model_->position(x0);
+    for (int l = 0; l < W; ++l) {
+      out[l] = Rollout{};
+      edge_path_[l * stride] = p0;
+    }
+    L cost = L::broadcast(0.0), extent = L::broadcast(0.0);
+    unsigned live = (1u << W) - 1;
+    std::uint32_t slot = 0, chunk = first_path_chunk;
+    double pn[P][W];  // this step's positions, coordinate by coordinate
+    auto chunk_free = [&](int l) {
+      return checker_->path_free(std::span<const Position>(edge_path_.data() + l * stride, slot + 1));
+    };
+    auto finish = [&](int l, std::uint32_t steps, bool goal) {  // lane l ends valid after `steps`
+      double v[W];
+      Rollout& r = out[l];
+      r.valid = true;
+      r.goal = goal;
+      r.steps = steps;
+      cost.store(v);
+      r.cost = v[l];
+      for (int i = 0; i < S; ++i) {
+        x[i].store(v);
+        r.end[i] = v[l];
+      }
+      r.t_end = t0 + r.steps * dt;
+      extent.store(v);
+      r.extent = std::sqrt(v[l]);
+    };
+    for (std::uint32_t k = 1; k <= steps_per_edge_; ++k) {
+      const std::array<L, S> d = model_->derivative(x, ul);
+      std::array<L, S> xn;
+      for (int i = 0; i < S; ++i) xn[i] = x[i] + dt * d[i];  // x(k+1) = x(k) + T f(x(k), u), as integrate_step
+      unsigned inside = live;
+      for (int i = 0; i < S; ++i)
+        inside &= ((xn[i] >= L::broadcast(problem_.state_bounds.min[i])) &
+                   (xn[i] <= L::broadcast(problem_.state_bounds.max[i]))).bits();
+      live = inside;  // a lane leaving the bounds is an invalid rollout (out[l] stays Rollout{})
+      if (live == 0) return;
+      // DistanceCost: |pn - p| summed in coordinate order (Eigen's norm); extent and goal as in rollout().
+      L step2 = L::broadcast(0.0), reach2 = L::broadcast(0.0), goal2 = L::broadcast(0.0);
+      for (int j = 0; j < P; ++j) {
+        const L a = xn[M::position_at + j], b = x[M::position_at + j];
+        const L dp = a - b, dr = a - p0[j], dg = a - problem_.goal.position[j];
+        step2 = j == 0 ? dp * dp : step2 + dp * dp;
+        reach2 = j == 0 ? dr * dr : reach2 + dr * dr;
+        goal2 = j == 0 ? dg * dg : goal2 + dg * dg;
+        a.store(pn[j]);
+      }
+      cost = cost + sqrt(step2);
+      extent = max(extent, reach2);
+      x = xn;
+      ++slot;
+      for (int l = 0; l < W; ++l)
+        for (int j = 0; j < P; ++j) edge_path_[l * stride + slot][j] = pn[j][l];
+      const double r = problem_.goal.radius;
+      unsigned near = (goal2 <= L::broadcast(r * r * (1.0 + 1e-9))).bits() & live;
+      if (near != 0) {  // Goal::contains() confirms with the square root
+        double g2[W];
+        goal2.store(g2);
+        for (int l = 0; l < W; ++l) {
+          if (!(near >> l & 1u) || !(std::sqrt(g2[l]) <= r)) continue;
+          live &= ~(1u << l);
+          if (chunk_free(l)) finish(l, k, true);  // the edge ends in the goal: its last chunk checked
+        }
+        if (live == 0) return;
+      }
+      if (slot == chunk) {  // the chunk is full: check it per lane, keep its last point
+        for (int l = 0; l < W; ++l) {
+          if (!(live >> l & 1u)) continue;
+          if (!chunk_free(l)) live &= ~(1u << l);
+          edge_path_[l * stride] = edge_path_[l * stride + slot];
+        }
+        if (live == 0) return;
+        slot = 0;
+        chunk = std::min(2 * chunk, path_chunk);
+      }
+    }
+    for (int l = 0; l < W; ++l)
+      if ((live >> l & 1u) && (slot == 0 || chunk_free(l))) finish(l, steps_per_edge_, false);
+  }
+
   /// The grid stores node indices only: a node's cell is its state's (one node per cell).
   [[nodiscard]] auto node_cell() const {
     return [this](std::uint32_t v) { return grid_.cell_of(nodes_[v].x); };
@@ -964,14 +1072,28 @@ class Sbmpo {
     // are cache misses, which then overlap instead of following one another. The
     // graph is changed afterwards in sample order, exactly as one loop would.
     rolled_.clear();
-    for (auto s = first; s < static_cast<std::uint32_t>(samples_.size()); ++s) {
-      const Rollout r = rollout(nodes_[v].x, nodes_[v].t, edge_input(v, s));
-      if (!r.valid) continue;
+    auto keep = [&](std::uint32_t s, const Rollout& r) {
+      if (!r.valid) return;
       nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       const auto cell = grid_.cell_of(r.end);
       if (!r.goal) grid_.prefetch(cell);
       rolled_.push_back({s, r, cell});
+    };
+    const auto count = static_cast<std::uint32_t>(samples_.size());
+    std::uint32_t s = first;
+    if constexpr (lane_rollouts) {
+      if (settings_.integrator == Integrator::euler) {
+        for (; s + 1 < count; s += lane_width) {  // groups of lane_width samples; a short last group repeats its last
+          std::array<Input, lane_width> u;
+          std::array<Rollout, lane_width> r;
+          const std::uint32_t n = std::min<std::uint32_t>(lane_width, count - s);
+          for (std::uint32_t l = 0; l < lane_width; ++l) u[l] = edge_input(v, s + std::min(l, n - 1));
+          rollout_lanes(nodes_[v].x, nodes_[v].t, u.data(), r.data());
+          for (std::uint32_t l = 0; l < n; ++l) keep(s + l, r[l]);
+        }
+      }
     }
+    for (; s < count; ++s) keep(s, rollout(nodes_[v].x, nodes_[v].t, edge_input(v, s)));
     for (const auto& [s, r, cell] : rolled_) {
       if (r.goal) continue;
       const std::uint32_t w = grid_.likely_node(cell);

@@ -6,6 +6,7 @@
 #include <sbmpc/base/model.hpp>
 #include <sbmpc/base/sin_cos.hpp>
 
+#include <array>
 #include <numbers>
 #include <string_view>
 
@@ -24,8 +25,15 @@ struct Kinematic2D {
   /// A few flops around one sin_cos: always inlined into integrate_step (itself
   /// always inlined), so the whole step stays inside the search's rollout.
   [[nodiscard, gnu::always_inline]] State derivative(const State& x, const Input& u) const {
-    const SinCos psi = sin_cos(x[2]);
-    return State(u[0] * psi.cos, u[0] * psi.sin, u[1]);  // eq. 4.1
+    const auto d = derivative(std::array<double, 3>{x[0], x[1], x[2]}, std::array<double, 2>{u[0], u[1]});
+    return State(d[0], d[1], d[2]);
+  }
+  /// The same for T = double or Lanes<W> (W states, coordinate by coordinate: LaneDerivativeModel).
+  template <class T>
+  [[nodiscard, gnu::always_inline]] std::array<T, 3> derivative(const std::array<T, 3>& x,
+                                                                const std::array<T, 2>& u) const {
+    const auto psi = sin_cos(x[2]);
+    return {u[0] * psi.cos, u[0] * psi.sin, u[1]};  // eq. 4.1
   }
   [[nodiscard]] Vec<2> position(const State& x) const { return x.head<2>(); }
 
@@ -50,6 +58,6 @@ struct Kinematic2D {
   }
 };
 
-static_assert(DynamicsModel<Kinematic2D>);
+static_assert(DynamicsModel<Kinematic2D> && LaneDerivativeModel<Kinematic2D>);
 
 }  // namespace sbmpc::models

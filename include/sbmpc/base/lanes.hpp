@@ -1,0 +1,232 @@
+#pragma once
+/// \file
+/// W doubles operated on together: the search integrates W input samples from
+/// one node in lockstep (Sbmpo's lane rollout, for models with a
+/// LaneDerivativeModel). On x86-64 a Lanes<W> is W/2 SSE2 registers; elsewhere,
+/// or with SBMPC_NO_SIMD defined, plain loops. Every operation is the IEEE
+/// operation of the scalar code lane by lane (add, subtract, multiply, sqrt,
+/// ordered compares, sign flips): no fused multiply-add, no reordering, so each
+/// lane's results are bit for bit the scalar code's (tests/test_lanes.cpp).
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__SSE2__) && !defined(SBMPC_NO_SIMD)
+#include <emmintrin.h>
+#define SBMPC_LANES_SSE2 1
+#endif
+
+namespace sbmpc {
+
+template <int W>
+struct LaneMask;
+
+/// W doubles; W even.
+template <int W>
+struct Lanes {
+  static_assert(W >= 2 && W % 2 == 0, "Lanes: an even number of lanes");
+  static constexpr int width = W;
+#ifdef SBMPC_LANES_SSE2
+  __m128d h[W / 2];
+#else
+  double v[W];
+#endif
+
+  [[nodiscard, gnu::always_inline]] static Lanes broadcast(double c) {
+    Lanes r;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_set1_pd(c);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = c;
+#endif
+    return r;
+  }
+  /// Lanes p[0], ..., p[W-1].
+  [[nodiscard, gnu::always_inline]] static Lanes load(const double* p) {
+    Lanes r;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_loadu_pd(p + 2 * i);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = p[i];
+#endif
+    return r;
+  }
+  [[gnu::always_inline]] void store(double* p) const {
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) _mm_storeu_pd(p + 2 * i, h[i]);
+#else
+    for (int i = 0; i < W; ++i) p[i] = v[i];
+#endif
+  }
+
+#ifdef SBMPC_LANES_SSE2
+#define SBMPC_LANES_OP(op, intrinsic)                                                      \
+  [[nodiscard, gnu::always_inline]] friend Lanes operator op(const Lanes& a, const Lanes& b) { \
+    Lanes r;                                                                               \
+    for (int i = 0; i < W / 2; ++i) r.h[i] = intrinsic(a.h[i], b.h[i]);                    \
+    return r;                                                                              \
+  }
+  SBMPC_LANES_OP(+, _mm_add_pd)
+  SBMPC_LANES_OP(-, _mm_sub_pd)
+  SBMPC_LANES_OP(*, _mm_mul_pd)
+#else
+#define SBMPC_LANES_OP(op, intrinsic)                                                      \
+  [[nodiscard, gnu::always_inline]] friend Lanes operator op(const Lanes& a, const Lanes& b) { \
+    Lanes r;                                                                               \
+    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];                                 \
+    return r;                                                                              \
+  }
+  SBMPC_LANES_OP(+, _)
+  SBMPC_LANES_OP(-, _)
+  SBMPC_LANES_OP(*, _)
+#endif
+#undef SBMPC_LANES_OP
+  [[nodiscard, gnu::always_inline]] friend Lanes operator+(const Lanes& a, double b) { return a + broadcast(b); }
+  [[nodiscard, gnu::always_inline]] friend Lanes operator+(double a, const Lanes& b) { return broadcast(a) + b; }
+  [[nodiscard, gnu::always_inline]] friend Lanes operator-(const Lanes& a, double b) { return a - broadcast(b); }
+  [[nodiscard, gnu::always_inline]] friend Lanes operator-(double a, const Lanes& b) { return broadcast(a) - b; }
+  [[nodiscard, gnu::always_inline]] friend Lanes operator*(const Lanes& a, double b) { return a * broadcast(b); }
+  [[nodiscard, gnu::always_inline]] friend Lanes operator*(double a, const Lanes& b) { return broadcast(a) * b; }
+
+  /// Correctly rounded square root per lane (std::sqrt).
+  [[nodiscard, gnu::always_inline]] friend Lanes sqrt(const Lanes& a) {
+    Lanes r;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_sqrt_pd(a.h[i]);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
+#endif
+    return r;
+  }
+  /// std::max(a, b) per lane, as the scalar code writes it (a when b is NaN... b < a ? a : b).
+  [[nodiscard, gnu::always_inline]] friend Lanes max(const Lanes& a, const Lanes& b) {
+    Lanes r;
+#ifdef SBMPC_LANES_SSE2
+    // std::max(a, b) is (a < b) ? b : a; maxpd(x, y) is (x > y) ? x : y = (y < x) ? x : y: take x = b, y = a.
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_max_pd(b.h[i], a.h[i]);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = (a.v[i] < b.v[i]) ? b.v[i] : a.v[i];
+#endif
+    return r;
+  }
+  /// |a| per lane (the sign bit cleared, as std::abs).
+  [[nodiscard, gnu::always_inline]] friend Lanes abs(const Lanes& a) {
+    Lanes r;
+#ifdef SBMPC_LANES_SSE2
+    const __m128d m = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_and_pd(a.h[i], m);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = std::abs(a.v[i]);
+#endif
+    return r;
+  }
+};
+
+/// Per-lane truth values of ordered comparisons (false for NaN, as the scalar compares).
+template <int W>
+struct LaneMask {
+#ifdef SBMPC_LANES_SSE2
+  __m128d h[W / 2];
+#else
+  std::uint64_t v[W];
+#endif
+  /// Bit i set when lane i is true.
+  [[nodiscard, gnu::always_inline]] unsigned bits() const {
+    unsigned b = 0;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) b |= static_cast<unsigned>(_mm_movemask_pd(h[i])) << (2 * i);
+#else
+    for (int i = 0; i < W; ++i) b |= (v[i] ? 1u : 0u) << i;
+#endif
+    return b;
+  }
+  [[nodiscard, gnu::always_inline]] friend LaneMask operator&(const LaneMask& a, const LaneMask& b) {
+    LaneMask r;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_and_pd(a.h[i], b.h[i]);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] & b.v[i];
+#endif
+    return r;
+  }
+  [[nodiscard, gnu::always_inline]] friend LaneMask operator^(const LaneMask& a, const LaneMask& b) {
+    LaneMask r;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_xor_pd(a.h[i], b.h[i]);
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] ^ b.v[i];
+#endif
+    return r;
+  }
+};
+
+#ifdef SBMPC_LANES_SSE2
+#define SBMPC_LANES_CMP(op, intrinsic)                                                               \
+  template <int W>                                                                                   \
+  [[nodiscard, gnu::always_inline]] inline LaneMask<W> operator op(const Lanes<W>& a, const Lanes<W>& b) { \
+    LaneMask<W> r;                                                                                   \
+    for (int i = 0; i < W / 2; ++i) r.h[i] = intrinsic(a.h[i], b.h[i]);                              \
+    return r;                                                                                        \
+  }
+SBMPC_LANES_CMP(<, _mm_cmplt_pd)
+SBMPC_LANES_CMP(<=, _mm_cmple_pd)
+SBMPC_LANES_CMP(>=, _mm_cmpge_pd)
+SBMPC_LANES_CMP(>, _mm_cmpgt_pd)
+#else
+#define SBMPC_LANES_CMP(op, intrinsic)                                                               \
+  template <int W>                                                                                   \
+  [[nodiscard, gnu::always_inline]] inline LaneMask<W> operator op(const Lanes<W>& a, const Lanes<W>& b) { \
+    LaneMask<W> r;                                                                                   \
+    for (int i = 0; i < W; ++i) r.v[i] = (a.v[i] op b.v[i]) ? ~std::uint64_t{0} : 0;                 \
+    return r;                                                                                        \
+  }
+SBMPC_LANES_CMP(<, _)
+SBMPC_LANES_CMP(<=, _)
+SBMPC_LANES_CMP(>=, _)
+SBMPC_LANES_CMP(>, _)
+#endif
+#undef SBMPC_LANES_CMP
+
+/// a where m is true, else b (per lane, bits copied).
+template <int W>
+[[nodiscard, gnu::always_inline]] inline Lanes<W> select(const LaneMask<W>& m, const Lanes<W>& a, const Lanes<W>& b) {
+  Lanes<W> r;
+#ifdef SBMPC_LANES_SSE2
+  for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_or_pd(_mm_and_pd(m.h[i], a.h[i]), _mm_andnot_pd(m.h[i], b.h[i]));
+#else
+  for (int i = 0; i < W; ++i) r.v[i] = m.v[i] ? a.v[i] : b.v[i];
+#endif
+  return r;
+}
+
+/// -a where m is true (the sign bit flipped, as unary minus), else a.
+template <int W>
+[[nodiscard, gnu::always_inline]] inline Lanes<W> negate_where(const LaneMask<W>& m, const Lanes<W>& a) {
+  Lanes<W> r;
+#ifdef SBMPC_LANES_SSE2
+  const __m128d sign = _mm_set1_pd(-0.0);
+  for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_xor_pd(a.h[i], _mm_and_pd(m.h[i], sign));
+#else
+  for (int i = 0; i < W; ++i) r.v[i] = m.v[i] ? -a.v[i] : a.v[i];
+#endif
+  return r;
+}
+
+/// Per lane: bit `bit` (0 or 1) of static_cast<std::int32_t>(k), for k integral with |k| < 2^31.
+template <int W>
+[[nodiscard, gnu::always_inline]] inline LaneMask<W> int_bit(const Lanes<W>& k, int bit) {
+  LaneMask<W> r;
+#ifdef SBMPC_LANES_SSE2
+  const __m128i b = _mm_set1_epi32(1 << bit);
+  for (int i = 0; i < W / 2; ++i) {
+    const __m128i q = _mm_cvttpd_epi32(k.h[i]);                              // lanes 0, 1 as int32
+    const __m128i q64 = _mm_shuffle_epi32(q, _MM_SHUFFLE(1, 1, 0, 0));       // each to both halves of a 64-bit lane
+    r.h[i] = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q64, b), b));
+  }
+#else
+  for (int i = 0; i < W; ++i) r.v[i] = (static_cast<std::int32_t>(k.v[i]) >> bit) & 1 ? ~std::uint64_t{0} : 0;
+#endif
+  return r;
+}
+
+}  // namespace sbmpc

@@ -1,0 +1,251 @@
+// Lanes (sbmpc/base/lanes.hpp) and what is built on them: every lane of every
+// operation is the scalar operation bit for bit (the lane rollouts' exactness rests
+// on it), sin_cos() of Lanes is the scalar sin_cos() lane by lane, Kinematic2D's lane
+// derivative is its derivative(), and SBMPO with lockstep rollouts plans exactly as
+// with one rollout at a time. Built twice: with SSE2 (test_models) and with
+// SBMPC_NO_SIMD, the portable loops (test_lanes_portable).
+#include "brute_force_balls.hpp"
+#include <sbmpc/base/lanes.hpp>
+#include <sbmpc/base/sin_cos.hpp>
+#include <sbmpc/core/core.hpp>
+#include <sbmpc/models/kinematic2d.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <span>
+#include <vector>
+
+namespace {
+
+using sbmpc::Lanes;
+using sbmpc::Vec;
+
+/// Equal bits, or both NaN (a NaN's payload is not specified by the scalar code either).
+bool same(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b) || (std::isnan(a) && std::isnan(b));
+}
+
+/// Values that exercise signs, zeros, the sin_cos reduction limits, infinities and NaN.
+std::vector<double> probe_values() {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> v{0.0,  -0.0,  1.0,     -1.0,    0x1p-27, -0x1p-27, 0x1.fffffffffffffp-28, 1e-300, -1e-300,
+                        0x1p16, -0x1p16, 0x1.0000000000001p16, -0x1.0000000000001p16, 1e300, -1e300, inf, -inf,
+                        std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::denorm_min()};
+  const double pio4 = 0.78539816339744830962;
+  for (int k = -12; k <= 12; ++k) {  // quadrant boundaries, and one ulp either side
+    const double b = k * pio4;
+    v.insert(v.end(), {b, std::nextafter(b, inf), std::nextafter(b, -inf)});
+  }
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> small(-10.0, 10.0), wide(-70000.0, 70000.0);
+  std::uniform_int_distribution<int> expo(-60, 20);
+  for (int i = 0; i < 20000; ++i) {
+    v.push_back(small(rng));
+    v.push_back(wide(rng));
+    v.push_back(std::ldexp(small(rng), expo(rng)));
+  }
+  return v;
+}
+
+template <int W>
+Lanes<W> lanes_of(const std::vector<double>& v, std::size_t at) {
+  double a[W];
+  for (int l = 0; l < W; ++l) a[l] = v[(at + static_cast<std::size_t>(l) * 7919) % v.size()];
+  return Lanes<W>::load(a);
+}
+
+template <int W>
+void check_operations() {
+  const std::vector<double> v = probe_values();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Lanes<W> a = lanes_of<W>(v, i), b = lanes_of<W>(v, i * 31 + 5);
+    double x[W], y[W];
+    a.store(x);
+    b.store(y);
+    double r[W];
+    const auto expect = [&](const Lanes<W>& got, auto&& scalar, const char* what) {
+      got.store(r);
+      for (int l = 0; l < W; ++l) {
+        INFO(what << " lane " << l << " of " << x[l] << ", " << y[l]);
+        REQUIRE(same(r[l], scalar(x[l], y[l])));
+      }
+    };
+    expect(a + b, [](double p, double q) { return p + q; }, "+");
+    expect(a - b, [](double p, double q) { return p - q; }, "-");
+    expect(a * b, [](double p, double q) { return p * q; }, "*");
+    expect(a * 0.1, [](double p, double) { return p * 0.1; }, "* scalar");
+    expect(1.5 - a, [](double p, double) { return 1.5 - p; }, "scalar -");
+    expect(sqrt(a), [](double p, double) { return std::sqrt(p); }, "sqrt");
+    expect(abs(a), [](double p, double) { return std::abs(p); }, "abs");
+    expect(max(a, b), [](double p, double q) { return std::max(p, q); }, "max");
+    const auto bits = [&](const sbmpc::LaneMask<W>& m, auto&& scalar, const char* what) {
+      const unsigned got = m.bits();
+      for (int l = 0; l < W; ++l) {
+        INFO(what << " lane " << l << " of " << x[l] << ", " << y[l]);
+        REQUIRE(((got >> l) & 1u) == (scalar(x[l], y[l]) ? 1u : 0u));
+      }
+    };
+    bits(a < b, [](double p, double q) { return p < q; }, "<");
+    bits(a <= b, [](double p, double q) { return p <= q; }, "<=");
+    bits(a >= b, [](double p, double q) { return p >= q; }, ">=");
+    bits(a > b, [](double p, double q) { return p > q; }, ">");
+    bits((a <= b) & (a >= b), [](double p, double q) { return p <= q && p >= q; }, "&");
+    bits((a < b) ^ (a > b), [](double p, double q) { return (p < q) != (p > q); }, "^");
+    expect(select(a < b, a, b), [](double p, double q) { return p < q ? p : q; }, "select");
+    expect(negate_where(a < b, a), [](double p, double q) { return p < q ? -p : p; }, "negate_where");
+    // int_bit: bits of static_cast<int32_t>(k) for integral k, negative ones included.
+    double k[W];
+    for (int l = 0; l < W; ++l) k[l] = std::trunc(std::fmod(x[l], 1e6));
+    for (int l = 0; l < W; ++l)
+      if (!std::isfinite(k[l])) k[l] = -3.0;
+    const Lanes<W> kl = Lanes<W>::load(k);
+    for (int bit = 0; bit < 2; ++bit) {
+      const unsigned got = sbmpc::int_bit(kl, bit).bits();
+      for (int l = 0; l < W; ++l) {
+        INFO("int_bit " << bit << " of " << k[l]);
+        REQUIRE(((got >> l) & 1u) == ((static_cast<std::uint32_t>(static_cast<std::int32_t>(k[l])) >> bit) & 1u));
+      }
+    }
+  }
+}
+
+template <int W>
+void check_sin_cos() {
+  const std::vector<double> v = probe_values();
+  std::size_t fast = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Lanes<W> a = lanes_of<W>(v, i);
+    double x[W], s[W], c[W];
+    a.store(x);
+    const auto sc = sbmpc::sin_cos(a);
+    sc.sin.store(s);
+    sc.cos.store(c);
+    bool all_reduced = true;
+    for (int l = 0; l < W; ++l) {
+      const sbmpc::SinCos e = sbmpc::sin_cos(x[l]);
+      INFO("lane " << l << " of x = " << x[l]);
+      REQUIRE(same(s[l], e.sin));
+      REQUIRE(same(c[l], e.cos));
+      all_reduced = all_reduced && std::abs(x[l]) <= 0x1p16;
+    }
+    fast += all_reduced ? 1 : 0;
+  }
+  CHECK(fast * 2 > v.size());  // most groups take the lane polynomial, not the per-lane fallback
+}
+
+}  // namespace
+
+TEST_CASE("lanes: every operation is the scalar operation, lane by lane", "[lanes]") {
+  check_operations<2>();
+  check_operations<4>();
+}
+
+TEST_CASE("lanes: sin_cos of every lane is the scalar sin_cos bit for bit", "[lanes][sin_cos]") {
+  check_sin_cos<2>();
+  check_sin_cos<4>();
+}
+
+TEST_CASE("lanes: Kinematic2D's lane derivative is its derivative", "[lanes][kinematic2d]") {
+  const sbmpc::models::Kinematic2D m;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pos(-50.0, 50.0), ang(-20.0, 20.0), speed(0.0, 2.0), turn(-0.3, 0.3);
+  for (int i = 0; i < 20000; ++i) {
+    Vec<3> x[2];
+    Vec<2> u[2];
+    for (int l = 0; l < 2; ++l) {
+      x[l] = Vec<3>(pos(rng), pos(rng), i % 50 == 0 ? 0.0 : ang(rng));
+      u[l] = Vec<2>(speed(rng), turn(rng));
+    }
+    std::array<Lanes<2>, 3> xl;
+    std::array<Lanes<2>, 2> ul;
+    for (int j = 0; j < 3; ++j) {
+      const double v[2] = {x[0][j], x[1][j]};
+      xl[static_cast<std::size_t>(j)] = Lanes<2>::load(v);
+    }
+    for (int j = 0; j < 2; ++j) {
+      const double v[2] = {u[0][j], u[1][j]};
+      ul[static_cast<std::size_t>(j)] = Lanes<2>::load(v);
+    }
+    const auto d = m.derivative(xl, ul);
+    for (int j = 0; j < 3; ++j) {
+      double got[2];
+      d[static_cast<std::size_t>(j)].store(got);
+      for (int l = 0; l < 2; ++l) REQUIRE(same(got[l], m.derivative(x[l], u[l])[j]));
+    }
+  }
+}
+
+namespace {
+
+/// BruteForceBalls answering path_free() too: SBMPO then checks edges by path and,
+/// for Kinematic2D with Euler, integrates its samples in lockstep (lane rollouts).
+struct PathBalls {
+  const BruteForceBalls<2>* balls;
+  [[nodiscard]] bool point_free(const Vec<2>& p) const { return balls->point_free(p); }
+  [[nodiscard]] bool segment_free(const Vec<2>& a, const Vec<2>& b) const { return balls->segment_free(a, b); }
+  [[nodiscard]] bool path_free(std::span<const Vec<2>> p) const {
+    for (std::size_t i = 1; i < p.size(); ++i)
+      if (!balls->segment_free(p[i - 1], p[i])) return false;
+    return true;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("lanes: SBMPO with lockstep rollouts plans as with one rollout at a time", "[lanes][search]") {
+  using K2 = sbmpc::models::Kinematic2D;
+  using ByLanes = sbmpc::Sbmpo<K2, PathBalls>;
+  using OneByOne = sbmpc::Sbmpo<K2, BruteForceBalls<2>>;  // segment_free per step: the scalar rollout
+  static_assert(ByLanes::lane_rollouts && !OneByOne::lane_rollouts);
+  const K2 m;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> c(1.0, 19.0), r(0.4, 1.4);
+  std::size_t successes = 0, plans = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    BruteForceBalls<2> world;
+    const Vec<2> goal(19.0, 18.0);
+    while (world.balls.size() < 25) {
+      const Vec<2> centre(c(rng), c(rng));
+      const double radius = r(rng);
+      if (centre.norm() < radius + 1.0 || (centre - goal).norm() < radius + 1.0) continue;
+      world.balls.push_back({centre, radius});
+    }
+    if (scene % 3 == 2) world.balls.push_back({goal - Vec<2>(0.75, 0.25), 0.45});  // edges reaching the goal through it are blocked
+    auto s = sbmpc::default_settings(m);
+    s.time_limit = 0.0;
+    s.max_expansions = 4000;
+    s.branching = std::array{10, 7, 9, 1, 2, 3}[static_cast<std::size_t>(scene) % 6];  // lane groups, one left over
+    if (scene % 5 == 4) s.integration_step = 0.01;                                       // 100 steps: chunks 4..64
+    auto pr = sbmpc::default_problem(m, Vec<3>(0.0, 0.0, 0.6), {goal, 0.5});
+    if (scene % 4 == 3) pr.state_bounds = {Vec<3>(-0.3, -0.3, -0.2), Vec<3>(20.0, 20.0, 1.4)};  // edges leave the bounds
+    INFO("scene " << scene << ", branching " << s.branching << ", integration step " << s.integration_step);
+    const PathBalls by_path{&world};
+    ByLanes lanes(m, by_path, s);
+    OneByOne scalar(m, world, s);
+    const auto a = lanes.plan(pr);
+    const auto b = scalar.plan(pr);
+    ++plans;
+    REQUIRE(a.status == b.status);
+    CHECK(a.expansions == b.expansions);
+    CHECK(a.nodes == b.nodes);
+    CHECK(a.refinements == b.refinements);
+    CHECK(a.cost == b.cost);
+    REQUIRE(a.controls.size() == b.controls.size());
+    for (std::size_t i = 0; i < a.controls.size(); ++i) {
+      CHECK(a.controls[i].input == b.controls[i].input);
+      CHECK(a.controls[i].duration == b.controls[i].duration);
+    }
+    CHECK(a.node_states == b.node_states);
+    // Every stored edge re-integrated by the scalar rollout: the same end, steps and cost.
+    CHECK(lanes.check_invariants().empty());
+    successes += a.status == sbmpc::PlanStatus::success ? 1 : 0;
+  }
+  CHECK(plans == 40);
+  CHECK(successes >= 20);
+}

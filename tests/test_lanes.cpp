@@ -1,7 +1,7 @@
 // Lanes (sbmpc/base/lanes.hpp) and what is built on them: every lane of every
 // operation is the scalar operation bit for bit (the lane rollouts' exactness rests
-// on it), sin_cos() of Lanes is the scalar sin_cos() lane by lane, Kinematic2D's lane
-// derivative is its derivative(), and SBMPO with lockstep rollouts plans exactly as
+// on it), sin_cos() of Lanes is the scalar sin_cos() lane by lane, the lane derivatives
+// (and Kinematic3D's lane guard) are the scalar ones, and SBMPO with lockstep rollouts plans exactly as
 // with one rollout at a time. Built twice: with SSE2 (test_models) and with
 // SBMPC_NO_SIMD, the portable loops (test_lanes_portable).
 #include "brute_force_balls.hpp"
@@ -9,6 +9,7 @@
 #include <sbmpc/base/sin_cos.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
+#include <sbmpc/models/kinematic3d.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -181,32 +182,91 @@ TEST_CASE("lanes: Kinematic2D's lane derivative is its derivative", "[lanes][kin
   }
 }
 
+TEST_CASE("lanes: Kinematic3D's lane derivative and guard are its derivative and guard", "[lanes][kinematic3d]") {
+  const sbmpc::models::Kinematic3D m;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(-50.0, 50.0), ang(-1.6, 1.6), wide(-20.0, 20.0), in(-2.0, 2.0);
+  std::size_t guarded = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Vec<6> x[2], u[2];
+    for (int l = 0; l < 2; ++l) {
+      x[l] << pos(rng), pos(rng), pos(rng), ang(rng), ang(rng), wide(rng);
+      if (i % 40 == 0) x[l][4] = (l == 0 ? 1.0 : -1.0) * sbmpc::models::Kinematic3D::max_abs_pitch;  // the guard's edge
+      for (int j = 0; j < 6; ++j) u[l][j] = in(rng);
+    }
+    std::array<Lanes<2>, 6> xl, ul;
+    for (int j = 0; j < 6; ++j) {
+      const double a[2] = {x[0][j], x[1][j]}, b[2] = {u[0][j], u[1][j]};
+      xl[static_cast<std::size_t>(j)] = Lanes<2>::load(a);
+      ul[static_cast<std::size_t>(j)] = Lanes<2>::load(b);
+    }
+    const auto d = m.derivative(xl, ul);
+    for (int j = 0; j < 6; ++j) {
+      double got[2];
+      d[static_cast<std::size_t>(j)].store(got);
+      for (int l = 0; l < 2; ++l) REQUIRE(same(got[l], m.derivative(x[l], u[l])[j]));
+    }
+    const unsigned valid = m.valid(xl).bits();
+    for (int l = 0; l < 2; ++l) {
+      REQUIRE(((valid >> l) & 1u) == (m.valid(x[l]) ? 1u : 0u));
+      guarded += m.valid(x[l]) ? 0 : 1;
+    }
+  }
+  CHECK(guarded > 1000);  // both answers exercised
+}
+
 namespace {
 
 /// BruteForceBalls answering path_free() too: SBMPO then checks edges by path and,
-/// for Kinematic2D with Euler, integrates its samples in lockstep (lane rollouts).
+/// for a lane model with Euler, integrates its samples in lockstep (lane rollouts).
+template <int P>
 struct PathBalls {
-  const BruteForceBalls<2>* balls;
-  [[nodiscard]] bool point_free(const Vec<2>& p) const { return balls->point_free(p); }
-  [[nodiscard]] bool segment_free(const Vec<2>& a, const Vec<2>& b) const { return balls->segment_free(a, b); }
-  [[nodiscard]] bool path_free(std::span<const Vec<2>> p) const {
+  const BruteForceBalls<P>* balls;
+  [[nodiscard]] bool point_free(const Vec<P>& p) const { return balls->point_free(p); }
+  [[nodiscard]] bool segment_free(const Vec<P>& a, const Vec<P>& b) const { return balls->segment_free(a, b); }
+  [[nodiscard]] bool path_free(std::span<const Vec<P>> p) const {
     for (std::size_t i = 1; i < p.size(); ++i)
       if (!balls->segment_free(p[i - 1], p[i])) return false;
     return true;
   }
 };
 
+/// Plans with lane rollouts and with per-step scalar rollouts must be the same.
+template <class M>
+bool same_plans(const M& m, const BruteForceBalls<M::position_dim>& world, const sbmpc::Settings<M::state_dim>& s,
+                const sbmpc::Problem<M>& pr) {
+  using ByLanes = sbmpc::Sbmpo<M, PathBalls<M::position_dim>>;
+  using OneByOne = sbmpc::Sbmpo<M, BruteForceBalls<M::position_dim>>;  // segment_free per step: the scalar rollout
+  static_assert(ByLanes::lane_rollouts && !OneByOne::lane_rollouts);
+  const PathBalls<M::position_dim> by_path{&world};
+  ByLanes lanes(m, by_path, s);
+  OneByOne scalar(m, world, s);
+  const auto a = lanes.plan(pr);
+  const auto b = scalar.plan(pr);
+  REQUIRE(a.status == b.status);
+  CHECK(a.expansions == b.expansions);
+  CHECK(a.nodes == b.nodes);
+  CHECK(a.refinements == b.refinements);
+  CHECK(a.cost == b.cost);
+  REQUIRE(a.controls.size() == b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) {
+    CHECK(a.controls[i].input == b.controls[i].input);
+    CHECK(a.controls[i].duration == b.controls[i].duration);
+  }
+  CHECK(a.node_states == b.node_states);
+  // Every stored edge re-integrated by the scalar rollout: the same end, steps and cost.
+  CHECK(lanes.check_invariants().empty());
+  return a.status == sbmpc::PlanStatus::success;
+}
+
 }  // namespace
 
 TEST_CASE("lanes: SBMPO with lockstep rollouts plans as with one rollout at a time", "[lanes][search]") {
   using K2 = sbmpc::models::Kinematic2D;
-  using ByLanes = sbmpc::Sbmpo<K2, PathBalls>;
-  using OneByOne = sbmpc::Sbmpo<K2, BruteForceBalls<2>>;  // segment_free per step: the scalar rollout
-  static_assert(ByLanes::lane_rollouts && !OneByOne::lane_rollouts);
   const K2 m;
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> c(1.0, 19.0), r(0.4, 1.4);
-  std::size_t successes = 0, plans = 0;
+  std::size_t successes = 0;
   for (int scene = 0; scene < 40; ++scene) {
     BruteForceBalls<2> world;
     const Vec<2> goal(19.0, 18.0);
@@ -225,27 +285,44 @@ TEST_CASE("lanes: SBMPO with lockstep rollouts plans as with one rollout at a ti
     auto pr = sbmpc::default_problem(m, Vec<3>(0.0, 0.0, 0.6), {goal, 0.5});
     if (scene % 4 == 3) pr.state_bounds = {Vec<3>(-0.3, -0.3, -0.2), Vec<3>(20.0, 20.0, 1.4)};  // edges leave the bounds
     INFO("scene " << scene << ", branching " << s.branching << ", integration step " << s.integration_step);
-    const PathBalls by_path{&world};
-    ByLanes lanes(m, by_path, s);
-    OneByOne scalar(m, world, s);
-    const auto a = lanes.plan(pr);
-    const auto b = scalar.plan(pr);
-    ++plans;
-    REQUIRE(a.status == b.status);
-    CHECK(a.expansions == b.expansions);
-    CHECK(a.nodes == b.nodes);
-    CHECK(a.refinements == b.refinements);
-    CHECK(a.cost == b.cost);
-    REQUIRE(a.controls.size() == b.controls.size());
-    for (std::size_t i = 0; i < a.controls.size(); ++i) {
-      CHECK(a.controls[i].input == b.controls[i].input);
-      CHECK(a.controls[i].duration == b.controls[i].duration);
-    }
-    CHECK(a.node_states == b.node_states);
-    // Every stored edge re-integrated by the scalar rollout: the same end, steps and cost.
-    CHECK(lanes.check_invariants().empty());
-    successes += a.status == sbmpc::PlanStatus::success ? 1 : 0;
+    successes += same_plans(m, world, s, pr) ? 1 : 0;
   }
-  CHECK(plans == 40);
   CHECK(successes >= 20);
+}
+
+TEST_CASE("lanes: Kinematic3D plans with lockstep rollouts as with one at a time, its guard per lane",
+          "[lanes][search][kinematic3d]") {
+  using K3 = sbmpc::models::Kinematic3D;
+  const K3 m;
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> c(1.0, 9.0), depth(-14.0, -6.0), r(0.4, 1.0);
+  std::size_t successes = 0;
+  for (int scene = 0; scene < 12; ++scene) {
+    BruteForceBalls<3> world;
+    const Vec<3> goal(9.0, 8.0, scene % 2 == 0 ? -11.0 : -16.0);
+    while (world.balls.size() < 8) {
+      const Vec<3> centre(c(rng), c(rng), depth(rng));
+      const double radius = r(rng);
+      if ((centre - Vec<3>(0, 0, -10)).norm() < radius + 1.0 || (centre - goal).norm() < radius + 1.0) continue;
+      world.balls.push_back({centre, radius});
+    }
+    auto s = sbmpc::default_settings(m);
+    s.time_limit = 0.0;
+    s.max_expansions = 1500;
+    s.grid_resolution = m.grid_resolution(0.5);
+    s.branching = std::array{25, 9, 4}[static_cast<std::size_t>(scene) % 3];
+    Vec<6> start;
+    start << 0, 0, -10, 0, 0, std::atan2(8.0, 9.0);
+    auto pr = sbmpc::default_problem(m, start, {goal, 0.5});
+    if (scene % 2 == 1) {  // pitch rates of 30 deg/s and pitch bounds past the guard's 85 deg: the guard cuts edges
+      pr.state_bounds.min[4] = -1.6;
+      pr.state_bounds.max[4] = 1.6;
+      pr.input_bounds.min[4] = -30.0 * deg;
+      pr.input_bounds.max[4] = 30.0 * deg;
+    }
+    INFO("scene " << scene << ", branching " << s.branching);
+    successes += same_plans(m, world, s, pr) ? 1 : 0;
+  }
+  CHECK(successes >= 4);
 }

@@ -55,7 +55,8 @@ struct RecordingBalls {
 static_assert(sbmpc::CollisionChecker<RecordingBalls<2>, 2> && sbmpc::CollisionChecker<RecordingBalls<3>, 3>);
 static_assert(!sbmpc::PathCollisionChecker<RecordingBalls<2>, 2> && sbmpc::PathCollisionChecker<RecordingBalls<2, true>, 2>);
 static_assert(sbmpc::Sbmpo<sbmpc::models::Kinematic2D, RecordingBalls<2, true>>::lane_rollouts &&
-              !sbmpc::Sbmpo<sbmpc::models::Kinematic2D, RecordingBalls<2>>::lane_rollouts);
+              !sbmpc::Sbmpo<sbmpc::models::Kinematic2D, RecordingBalls<2>>::lane_rollouts &&
+              sbmpc::Sbmpo<sbmpc::models::Kinematic3D, RecordingBalls<3, true>>::lane_rollouts);
 
 /// One integration step, a second implementation of integrate.hpp's formulas:
 /// explicit loops over the coordinates, same operation order (bit-exact).
@@ -249,6 +250,13 @@ TEST_CASE("replay exact: Kinematic3D node states are the re-integrated states", 
   const Totals t = run_scene(m, s, pr, world, 2.5, 0.6);
   CHECK(t.plans == 3);
   CHECK(t.state_changes > 0);
+  // By path: with Euler, lane rollouts (Kinematic3D's lane derivative and guard); branching 25
+  // (twelve pairs and one sample alone) and 24.
+  const int branching = GENERATE(25, 24);
+  INFO("by path, branching " << branching);
+  s.branching = branching;
+  const Totals tp = run_scene<sbmpc::models::Kinematic3D, true>(m, s, pr, world, 2.5, 0.6);
+  CHECK(tp.plans == 3);
 }
 
 TEMPLATE_TEST_CASE("replay exact: NPS AUV II node states are the re-integrated states", "[replay][exact][nps]",

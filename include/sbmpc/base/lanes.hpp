@@ -4,7 +4,7 @@
 /// one node in lockstep (Sbmpo's lane rollout, for models with a
 /// LaneDerivativeModel). On x86-64 a Lanes<W> is W/2 SSE2 registers; elsewhere,
 /// or with SBMPC_NO_SIMD defined, plain loops. Every operation is the IEEE
-/// operation of the scalar code lane by lane (add, subtract, multiply, sqrt,
+/// operation of the scalar code lane by lane (add, subtract, multiply, divide, sqrt,
 /// ordered compares, sign flips): no fused multiply-add, no reordering, so each
 /// lane's results are bit for bit the scalar code's (tests/test_lanes.cpp).
 #include <cmath>
@@ -69,6 +69,7 @@ struct Lanes {
   SBMPC_LANES_OP(+, _mm_add_pd)
   SBMPC_LANES_OP(-, _mm_sub_pd)
   SBMPC_LANES_OP(*, _mm_mul_pd)
+  SBMPC_LANES_OP(/, _mm_div_pd)
 #else
 #define SBMPC_LANES_OP(op, intrinsic)                                                      \
   [[nodiscard, gnu::always_inline]] friend Lanes operator op(const Lanes& a, const Lanes& b) { \
@@ -79,6 +80,7 @@ struct Lanes {
   SBMPC_LANES_OP(+, _)
   SBMPC_LANES_OP(-, _)
   SBMPC_LANES_OP(*, _)
+  SBMPC_LANES_OP(/, _)
 #endif
 #undef SBMPC_LANES_OP
   [[nodiscard, gnu::always_inline]] friend Lanes operator+(const Lanes& a, double b) { return a + broadcast(b); }
@@ -88,6 +90,16 @@ struct Lanes {
   [[nodiscard, gnu::always_inline]] friend Lanes operator*(const Lanes& a, double b) { return a * broadcast(b); }
   [[nodiscard, gnu::always_inline]] friend Lanes operator*(double a, const Lanes& b) { return broadcast(a) * b; }
 
+  /// -a per lane (the sign bit flipped, as unary minus).
+  [[nodiscard, gnu::always_inline]] friend Lanes operator-(const Lanes& a) {
+    Lanes r;
+#ifdef SBMPC_LANES_SSE2
+    for (int i = 0; i < W / 2; ++i) r.h[i] = _mm_xor_pd(a.h[i], _mm_set1_pd(-0.0));
+#else
+    for (int i = 0; i < W; ++i) r.v[i] = -a.v[i];
+#endif
+    return r;
+  }
   /// Correctly rounded square root per lane (std::sqrt).
   [[nodiscard, gnu::always_inline]] friend Lanes sqrt(const Lanes& a) {
     Lanes r;

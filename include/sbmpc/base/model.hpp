@@ -27,7 +27,9 @@
 ///    const std::array<T, input_dim>& u) const;` the same dynamics for T = Lanes<W>
 ///    (W states at once, coordinate by coordinate) with `static constexpr int position_at`
 ///    (position(x) is the state slice from there): the search then integrates W
-///    samples in lockstep (LaneDerivativeModel; its lanes must equal derivative() bit for bit).
+///    samples in lockstep (LaneDerivativeModel; its lanes must equal derivative() bit for bit);
+///    a guarded model then also gives `template <int W> LaneMask<W> valid(const std::array<Lanes<W>,
+///    state_dim>&) const;` (LaneGuardedModel).
 /// Models are immutable during planning and must be safe to call from
 /// several threads when several planners share one model.
 #include <sbmpc/base/lanes.hpp>
@@ -76,6 +78,12 @@ concept LaneDerivativeModel =
       { m.derivative(x, u) } -> std::same_as<std::array<Lanes<2>, M::state_dim>>;
       { M::position_at } -> std::convertible_to<int>;
     } && (M::position_at >= 0) && (M::position_at + M::position_dim <= M::state_dim);
+
+/// A guarded lane model: valid() also takes Lanes<2> and answers per lane (a LaneMask).
+template <class M>
+concept LaneGuardedModel = requires(const M& m, const std::array<Lanes<2>, M::state_dim>& x) {
+  { m.valid(x) } -> std::same_as<LaneMask<2>>;
+};
 
 /// A model with an extra state-validity guard.
 template <class M>

@@ -124,9 +124,10 @@ class Sbmpo {
   static constexpr bool by_path = !timed && PathCollisionChecker<Checker, P>;
   /// True when an expansion integrates `lane_width` samples at once in lockstep
   /// (rollout_lanes(); with forward Euler, checked at run time): a model with a
-  /// lane derivative, no guard or discrete step, path queries, the distance cost.
-  static constexpr bool lane_rollouts = LaneDerivativeModel<M> && !GuardedModel<M> && !DiscreteStepModel<M> &&
-                                        by_path && std::same_as<Cost, DistanceCost>;
+  /// lane derivative (and a lane guard if it has a guard), no discrete step, path
+  /// queries, the distance cost.
+  static constexpr bool lane_rollouts = LaneDerivativeModel<M> && (!GuardedModel<M> || LaneGuardedModel<M>) &&
+                                        !DiscreteStepModel<M> && by_path && std::same_as<Cost, DistanceCost>;
   static constexpr int lane_width = 2;
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
@@ -975,7 +976,8 @@ class Sbmpo {
       for (int i = 0; i < S; ++i)
         inside &= ((xn[i] >= L::broadcast(problem_.state_bounds.min[i])) &
                    (xn[i] <= L::broadcast(problem_.state_bounds.max[i]))).bits();
-      live = inside;  // a lane leaving the bounds is an invalid rollout (out[l] stays Rollout{})
+      if constexpr (GuardedModel<M>) inside &= model_->valid(xn).bits();
+      live = inside;  // a lane leaving the bounds or failing the guard is an invalid rollout (out[l] stays Rollout{})
       if (live == 0) return;
       // DistanceCost: |pn - p| summed in coordinate order (Eigen's norm); extent and goal as in rollout().
       L step2 = L::broadcast(0.0), reach2 = L::broadcast(0.0), goal2 = L::broadcast(0.0);

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -77,20 +78,28 @@ struct Kinematic3D {
   /// rotation() and euler_rate_matrix()).
   /// Always inlined into the integrator, as Kinematic2D's.
   [[nodiscard, gnu::always_inline]] State derivative(const State& x, const Input& in) const {
+    const auto d = derivative(std::array<double, 6>{x[0], x[1], x[2], x[3], x[4], x[5]},
+                              std::array<double, 6>{in[0], in[1], in[2], in[3], in[4], in[5]});
+    State out;
+    for (int i = 0; i < 6; ++i) out[i] = d[static_cast<std::size_t>(i)];
+    return out;
+  }
+  /// The same for T = double or Lanes<W> (W states, coordinate by coordinate: LaneDerivativeModel).
+  template <class T>
+  [[nodiscard, gnu::always_inline]] std::array<T, 6> derivative(const std::array<T, 6>& x,
+                                                                const std::array<T, 6>& in) const {
     const auto [sf, cf] = sin_cos(x[3]);
     const auto [st, ct] = sin_cos(x[4]);
     const auto [ss, cs] = sin_cos(x[5]);
-    const double u = in[0], v = in[1], w = in[2], p = in[3], q = in[4], r = in[5];
-    const double sfst = sf * st, cfst = cf * st;
-    const double yaw_rate = (sf * q + cf * r) / ct;  // psi' (eq. 2.9, row 3)
-    State d;
-    d[0] = ct * cs * u + (sfst * cs - cf * ss) * v + (cfst * cs + sf * ss) * w;  // eq. 2.7, row 1
-    d[1] = ct * ss * u + (sfst * ss + cf * cs) * v + (cfst * ss - sf * cs) * w;  // row 2
-    d[2] = -st * u + sf * ct * v + cf * ct * w;                                  // row 3
-    d[3] = p + yaw_rate * st;                                                    // p + (sF q + cF r) tT
-    d[4] = cf * q - sf * r;
-    d[5] = yaw_rate;
-    return d;
+    const T &u = in[0], &v = in[1], &w = in[2], &p = in[3], &q = in[4], &r = in[5];
+    const T sfst = sf * st, cfst = cf * st;
+    const T yaw_rate = (sf * q + cf * r) / ct;  // psi' (eq. 2.9, row 3)
+    return {ct * cs * u + (sfst * cs - cf * ss) * v + (cfst * cs + sf * ss) * w,  // eq. 2.7, row 1
+            ct * ss * u + (sfst * ss + cf * cs) * v + (cfst * ss - sf * cs) * w,  // row 2
+            -st * u + sf * ct * v + cf * ct * w,                                  // row 3
+            p + yaw_rate * st,                                                    // p + (sF q + cF r) tT
+            cf * q - sf * r,
+            yaw_rate};
   }
 
   [[nodiscard]] Vec<3> position(const State& x) const { return x.head<3>(); }
@@ -102,6 +111,11 @@ struct Kinematic3D {
   /// theta by at most dt (|q| + |r|), so with dt (|q| + |r|) < 5 deg no stage
   /// reaches 90 deg (Table 4.5: 0.1 s * 20 deg/s = 2 deg).
   [[nodiscard]] bool valid(const State& x) const { return std::abs(x[4]) < max_abs_pitch; }
+  /// valid() per lane (LaneGuardedModel).
+  template <int W>
+  [[nodiscard, gnu::always_inline]] LaneMask<W> valid(const std::array<Lanes<W>, 6>& x) const {
+    return abs(x[4]) < Lanes<W>::broadcast(max_abs_pitch);
+  }
 
   /// "Grid 0.1 m" (sec. 4.2) grids the position only: x, y, z get r; phi,
   /// theta and psi are not gridded (0 excludes them), so one node per position

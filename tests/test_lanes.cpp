@@ -5,6 +5,7 @@
 // with one rollout at a time. Built twice: with SSE2 (test_models) and with
 // SBMPC_NO_SIMD, the portable loops (test_lanes_portable).
 #include "brute_force_balls.hpp"
+#include "same_plan.hpp"
 #include <sbmpc/base/lanes.hpp>
 #include <sbmpc/base/sin_cos.hpp>
 #include <sbmpc/core/core.hpp>
@@ -243,17 +244,7 @@ bool same_plans(const M& m, const BruteForceBalls<M::position_dim>& world, const
   OneByOne scalar(m, world, s);
   const auto a = lanes.plan(pr);
   const auto b = scalar.plan(pr);
-  REQUIRE(a.status == b.status);
-  CHECK(a.expansions == b.expansions);
-  CHECK(a.nodes == b.nodes);
-  CHECK(a.refinements == b.refinements);
-  CHECK(a.cost == b.cost);
-  REQUIRE(a.controls.size() == b.controls.size());
-  for (std::size_t i = 0; i < a.controls.size(); ++i) {
-    CHECK(a.controls[i].input == b.controls[i].input);
-    CHECK(a.controls[i].duration == b.controls[i].duration);
-  }
-  CHECK(a.node_states == b.node_states);
+  require_same_plan(a, b);
   // Every stored edge re-integrated by the scalar rollout: the same end, steps and cost.
   CHECK(lanes.check_invariants().empty());
   return a.status == sbmpc::PlanStatus::success;

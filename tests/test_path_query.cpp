@@ -5,6 +5,7 @@
 // which test_collision checks against FCL). Then the planner: SBMPO with a
 // World (edges checked by path) plans exactly what it plans with the same
 // World seen only through point_free / segment_free (checked per step).
+#include "same_plan.hpp"
 #include <sbmpc/collision/world.hpp>
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/io/scenario.hpp>
@@ -229,16 +230,7 @@ void same_plans(const std::filesystem::path& dir, std::size_t files, double inte
     sbmpc::Sbmpo<M, PerStep<P>> by_step(c.model, stepwise, c.settings);
     const auto a = by_path.plan(c.problem);
     const auto b = by_step.plan(c.problem);
-    REQUIRE(a.status == b.status);
-    CHECK(a.expansions == b.expansions);
-    CHECK(a.nodes == b.nodes);
-    CHECK(a.cost == b.cost);
-    REQUIRE(a.controls.size() == b.controls.size());
-    for (std::size_t i = 0; i < a.controls.size(); ++i) {
-      CHECK(a.controls[i].input == b.controls[i].input);
-      CHECK(a.controls[i].duration == b.controls[i].duration);
-    }
-    CHECK(a.node_states == b.node_states);
+    require_same_plan(a, b);
     successes += a.status == sbmpc::PlanStatus::success;
   }
 }

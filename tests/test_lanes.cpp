@@ -164,17 +164,7 @@ TEST_CASE("lanes: Kinematic2D's lane derivative is its derivative", "[lanes][kin
       x[l] = Vec<3>(pos(rng), pos(rng), i % 50 == 0 ? 0.0 : ang(rng));
       u[l] = Vec<2>(speed(rng), turn(rng));
     }
-    std::array<Lanes<2>, 3> xl;
-    std::array<Lanes<2>, 2> ul;
-    for (int j = 0; j < 3; ++j) {
-      const double v[2] = {x[0][j], x[1][j]};
-      xl[static_cast<std::size_t>(j)] = Lanes<2>::load(v);
-    }
-    for (int j = 0; j < 2; ++j) {
-      const double v[2] = {u[0][j], u[1][j]};
-      ul[static_cast<std::size_t>(j)] = Lanes<2>::load(v);
-    }
-    const auto d = m.derivative(xl, ul);
+    const auto d = m.derivative(sbmpc::gather<2, 3>(x), sbmpc::gather<2, 2>(u));
     for (int j = 0; j < 3; ++j) {
       double got[2];
       d[static_cast<std::size_t>(j)].store(got);
@@ -195,13 +185,8 @@ TEST_CASE("lanes: Kinematic3D's lane derivative and guard are its derivative and
       if (i % 40 == 0) x[l][4] = (l == 0 ? 1.0 : -1.0) * sbmpc::models::Kinematic3D::max_abs_pitch;  // the guard's edge
       for (int j = 0; j < 6; ++j) u[l][j] = in(rng);
     }
-    std::array<Lanes<2>, 6> xl, ul;
-    for (int j = 0; j < 6; ++j) {
-      const double a[2] = {x[0][j], x[1][j]}, b[2] = {u[0][j], u[1][j]};
-      xl[static_cast<std::size_t>(j)] = Lanes<2>::load(a);
-      ul[static_cast<std::size_t>(j)] = Lanes<2>::load(b);
-    }
-    const auto d = m.derivative(xl, ul);
+    const auto xl = sbmpc::gather<2, 6>(x);
+    const auto d = m.derivative(xl, sbmpc::gather<2, 6>(u));
     for (int j = 0; j < 6; ++j) {
       double got[2];
       d[static_cast<std::size_t>(j)].store(got);

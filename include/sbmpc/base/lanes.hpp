@@ -7,9 +7,9 @@
 /// operation of the scalar code lane by lane (add, subtract, multiply, divide, sqrt,
 /// ordered compares, sign flips): no fused multiply-add, no reordering, so each
 /// lane's results are bit for bit the scalar code's (tests/test_lanes.cpp).
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #if defined(__SSE2__) && !defined(SBMPC_NO_SIMD)
 #include <emmintrin.h>
@@ -25,7 +25,6 @@ struct LaneMask;
 template <int W>
 struct Lanes {
   static_assert(W >= 2 && W % 2 == 0, "Lanes: an even number of lanes");
-  static constexpr int width = W;
 #ifdef SBMPC_LANES_SSE2
   __m128d h[W / 2];
 #else
@@ -110,7 +109,7 @@ struct Lanes {
 #endif
     return r;
   }
-  /// std::max(a, b) per lane, as the scalar code writes it (a when b is NaN... b < a ? a : b).
+  /// std::max(a, b) per lane: (a < b) ? b : a, so a when either is NaN, as the scalar code.
   [[nodiscard, gnu::always_inline]] friend Lanes max(const Lanes& a, const Lanes& b) {
     Lanes r;
 #ifdef SBMPC_LANES_SSE2
@@ -239,6 +238,19 @@ template <int W>
   for (int i = 0; i < W; ++i) r.v[i] = (static_cast<std::int32_t>(k.v[i]) >> bit) & 1 ? ~std::uint64_t{0} : 0;
 #endif
   return r;
+}
+
+/// Coordinate j of the N-vectors v[0], ..., v[W-1] in lane l of the result's element j:
+/// W points (states, inputs) as N Lanes<W>, coordinate by coordinate.
+template <int W, int N, class Vector>
+[[nodiscard, gnu::always_inline]] inline std::array<Lanes<W>, N> gather(const Vector* v) {
+  std::array<Lanes<W>, N> out;
+  for (int j = 0; j < N; ++j) {
+    double c[W];
+    for (int l = 0; l < W; ++l) c[l] = v[l][j];
+    out[static_cast<std::size_t>(j)] = Lanes<W>::load(c);
+  }
+  return out;
 }
 
 }  // namespace sbmpc

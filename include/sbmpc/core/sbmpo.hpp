@@ -934,12 +934,7 @@ class Sbmpo {
     const double dt = settings_.integration_step;
     std::array<L, S> x;
     for (int i = 0; i < S; ++i) x[i] = L::broadcast(x0[i]);
-    std::array<L, I> ul;
-    for (int j = 0; j < I; ++j) {
-      double v[W];
-      for (int l = 0; l < W; ++l) v[l] = u[l][j];
-      ul[j] = L::load(v);
-    }
+    const std::array<L, I> ul = gather<W, I>(u);
     const Position p0 = model_->position(x0);
     for (int l = 0; l < W; ++l) {
       out[l] = Rollout{};
@@ -1085,7 +1080,7 @@ class Sbmpo {
     std::uint32_t s = first;
     if constexpr (lane_rollouts) {
       if (settings_.integrator == Integrator::euler) {
-        for (; s + 1 < count; s += lane_width) {  // groups of lane_width samples; a short last group repeats its last
+        for (; s + 1 < count; s += lane_width) {  // groups of lane_width; a shorter last group repeats its last sample, one left alone takes rollout()
           std::array<Input, lane_width> u;
           std::array<Rollout, lane_width> r;
           const std::uint32_t n = std::min<std::uint32_t>(lane_width, count - s);

@@ -1,7 +1,7 @@
 // Lanes (sbmpc/base/lanes.hpp) and what is built on them: every lane of every
 // operation is the scalar operation bit for bit (the lane rollouts' exactness rests
 // on it), sin_cos() of Lanes is the scalar sin_cos() lane by lane, the lane derivatives
-// (and Kinematic3D's lane guard) are the scalar ones, and SBMPO with lockstep rollouts plans exactly as
+// (and Kinematic3D's and NPS AUV II full's lane guards) are the scalar ones, and SBMPO with lockstep rollouts plans exactly as
 // with one rollout at a time. Built twice: with SSE2 (test_models) and with
 // SBMPC_NO_SIMD, the portable loops (test_lanes_portable).
 #include "brute_force_balls.hpp"
@@ -11,6 +11,8 @@
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
 #include <sbmpc/models/kinematic3d.hpp>
+#include <sbmpc/models/nps_auv2_decoupled.hpp>
+#include <sbmpc/models/nps_auv2_full.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -21,6 +23,7 @@
 #include <limits>
 #include <random>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -201,6 +204,61 @@ TEST_CASE("lanes: Kinematic3D's lane derivative and guard are its derivative and
   CHECK(guarded > 1000);  // both answers exercised
 }
 
+TEMPLATE_TEST_CASE("lanes: the NPS AUV II lane derivatives (and the full model's guard) are the scalar ones",
+                   "[lanes][nps]", sbmpc::models::NpsAuv2Decoupled, sbmpc::models::NpsAuv2Full) {
+  const TestType m;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Vec<12> scale = (Vec<12>() << 2.5, 2.5, 2.5, 0.3, 0.3, 0.5, 150, 150, 30, 0.5, 1.6, 7.0).finished();
+  std::size_t guarded = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Vec<12> x[2];
+    Vec<5> u[2];
+    for (int l = 0; l < 2; ++l) {
+      for (int j = 0; j < 12; ++j) x[l][j] = scale[j] * unit(rng);
+      for (int j = 0; j < 4; ++j) u[l][j] = 0.4 * unit(rng);
+      u[l][4] = 1600.0 * unit(rng);
+      switch ((i + 3 * l) % 12) {  // the model's special cases, in one lane or both
+        case 1: x[l][0] = 0.0; break;                                       // u = 0: the propulsion limits
+        case 2: x[l][0] = 0.0; u[l][4] = 0.0; break;                        // u = n = 0
+        case 3: x[l][0] = -0.0; break;
+        case 4: u[l][4] = 0.0; break;                                       // sgn(n) = 0
+        case 5: x[l][1] = x[l][2] = x[l][4] = x[l][5] = 0.0; break;         // Ucf = 0 at every station
+        case 6: {  // Ucf = 0 at station 6 only: a = v + x r = 0, b = w - x q = 0
+          namespace c = sbmpc::models::nps_auv2;
+          x[l][1] = x[l][5] = 0.0;
+          x[l][2] = (-0.5 * c::L + 6 * c::cross_flow_dx) * x[l][4];
+          break;
+        }
+        case 7: x[l][10] = (l == 0 ? 1.0 : -1.0) * sbmpc::models::NpsAuv2Full::max_abs_pitch; break;  // the guard's edge
+        case 8: x[l][3] = nan; break;
+        case 9: x[l][7] = inf; break;
+        default: break;
+      }
+    }
+    const auto xl = sbmpc::gather<2, 12>(x);
+    const auto d = m.derivative(xl, sbmpc::gather<2, 5>(u));
+    for (int l = 0; l < 2; ++l) {
+      const Vec<12> want = m.derivative(x[l], u[l]);
+      for (int j = 0; j < 12; ++j) {
+        double got[2];
+        d[static_cast<std::size_t>(j)].store(got);
+        INFO("sample " << i << ", lane " << l << ", coordinate " << j);
+        REQUIRE(same(got[l], want[j]));
+      }
+    }
+    if constexpr (std::is_same_v<TestType, sbmpc::models::NpsAuv2Full>) {
+      const unsigned valid = m.valid(xl).bits();
+      for (int l = 0; l < 2; ++l) {
+        REQUIRE(((valid >> l) & 1u) == (m.valid(x[l]) ? 1u : 0u));
+        guarded += m.valid(x[l]) ? 0 : 1;
+      }
+    }
+  }
+  if constexpr (std::is_same_v<TestType, sbmpc::models::NpsAuv2Full>) CHECK(guarded > 5000);  // both answers exercised
+}
+
 namespace {
 
 /// BruteForceBalls answering path_free() too: SBMPO then checks edges by path and,
@@ -301,4 +359,37 @@ TEST_CASE("lanes: Kinematic3D plans with lockstep rollouts as with one at a time
     successes += same_plans(m, world, s, pr) ? 1 : 0;
   }
   CHECK(successes >= 4);
+}
+
+TEMPLATE_TEST_CASE("lanes: NPS AUV II plans with lockstep rollouts as with one at a time", "[lanes][search][nps]",
+                   sbmpc::models::NpsAuv2Decoupled, sbmpc::models::NpsAuv2Full) {
+  const TestType m;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> cx(8.0, 40.0), cy(-12.0, 12.0), depth(-14.0, -6.0), r(1.5, 4.0);
+  std::size_t successes = 0;
+  for (int scene = 0; scene < 8; ++scene) {
+    BruteForceBalls<3> world;
+    const Vec<3> goal(48.0, scene % 2 == 0 ? 0.0 : 10.0, -10.0);
+    while (world.balls.size() < 6) {
+      const Vec<3> centre(cx(rng), cy(rng), depth(rng));
+      const double radius = r(rng);
+      if ((centre - Vec<3>(0, 0, -10)).norm() < radius + 4.0 || (centre - goal).norm() < radius + 3.0) continue;
+      world.balls.push_back({centre, radius});
+    }
+    auto s = sbmpc::default_settings(m);  // Table 4.7
+    s.time_limit = 0.0;
+    s.max_expansions = 1500;
+    s.branching = std::array{20, 7, 5, 1}[static_cast<std::size_t>(scene) % 4];  // pairs, one left over, one alone
+    Vec<12> start = Vec<12>::Zero();
+    start[0] = 1.0;  // surge [m/s]
+    start[8] = -10.0;
+    auto pr = sbmpc::default_problem(m, start, {goal, 2.0});
+    if (scene % 4 == 2) {  // a tight depth band: edges leave the bounds
+      pr.state_bounds.min[8] = -11.0;
+      pr.state_bounds.max[8] = -9.0;
+    }
+    INFO("scene " << scene << ", branching " << s.branching);
+    successes += same_plans(m, world, s, pr) ? 1 : 0;
+  }
+  CHECK(successes >= 3);
 }

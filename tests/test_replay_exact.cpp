@@ -276,4 +276,11 @@ TEMPLATE_TEST_CASE("replay exact: NPS AUV II node states are the re-integrated s
   const Totals t = run_scene(m, s, pr, world, 25.0, 2.0);
   CHECK(t.plans == 3);
   CHECK(t.state_changes > 0);
+  // By path: with Euler, lane rollouts (the NPS lane derivative, the full model's lane
+  // guard); branching 20 (ten pairs) and 15 (seven pairs and one sample alone).
+  const int branching = GENERATE(20, 15);
+  INFO("by path, branching " << branching);
+  s.branching = branching;
+  const Totals tp = run_scene<TestType, true>(m, s, pr, world, 25.0, 2.0);
+  CHECK(tp.plans == 3);
 }

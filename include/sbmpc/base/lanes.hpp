@@ -210,6 +210,18 @@ template <int W>
   return r;
 }
 
+/// m ? a : b: select() for code written once for double and for Lanes.
+[[nodiscard, gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }
+
+/// The constant c as a T: c for T = double, every lane c for T = Lanes<W>.
+template <class T>
+[[nodiscard, gnu::always_inline]] inline T splat(double c) {
+  if constexpr (requires { T::broadcast(c); })
+    return T::broadcast(c);
+  else
+    return c;
+}
+
 /// -a where m is true (the sign bit flipped, as unary minus), else a.
 template <int W>
 [[nodiscard, gnu::always_inline]] inline Lanes<W> negate_where(const LaneMask<W>& m, const Lanes<W>& a) {

@@ -27,6 +27,7 @@
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
 #include <sbmpc/models/nps_auv2_full.hpp>
 
+#include <array>
 #include <cmath>
 
 namespace sbmpc::models {
@@ -111,14 +112,29 @@ class NpsAuv2Decoupled : public NpsAuv2Common {
   [[nodiscard]] const Params& params() const { return p_; }
 
   [[nodiscard]] State derivative(const State& x, const Input& in) const {
-    const double u = x[0], v = x[1], q = x[4], r = x[5], theta = x[10];
-    const double dr = in[0], ds = in[1], n = in[4];
-    State d = State::Zero();  // w, p, phi: not evolved
+    std::array<double, 12> xa;
+    std::array<double, 5> ua;
+    for (int i = 0; i < 12; ++i) xa[static_cast<std::size_t>(i)] = x[i];
+    for (int i = 0; i < 5; ++i) ua[static_cast<std::size_t>(i)] = in[i];
+    const std::array<double, 12> da = derivative(xa, ua);
+    State d;
+    for (int i = 0; i < 12; ++i) d[i] = da[static_cast<std::size_t>(i)];
+    return d;
+  }
+  /// The same for T = double or Lanes<W> (W states, coordinate by coordinate:
+  /// LaneDerivativeModel); one text, so every lane is derivative() bit for bit.
+  template <class T>
+  [[nodiscard]] std::array<T, 12> derivative(const std::array<T, 12>& x, const std::array<T, 5>& in) const {
+    using std::abs;
+    const T &u = x[0], &v = x[1], &q = x[4], &r = x[5], &theta = x[10];
+    const T &dr = in[0], &ds = in[1], &n = in[4];
+    std::array<T, 12> d;
+    d.fill(splat<T>(0.0));  // w, p, phi: not evolved
     // Speed, eq. 2.27 (n in rpm).
-    d[0] = -p_.alpha * u * std::abs(u) + alpha_beta_ * n * std::abs(n);
+    d[0] = -p_.alpha * u * abs(u) + alpha_beta_ * n * abs(n);
     // Steering, eq. 2.28.
-    const double fy = p_.y_v * u * v + p_.y_r * u * r + p_.y_dr * u * u * dr;
-    const double fn = p_.n_v * u * v + p_.n_r * u * r + p_.n_dr * u * u * dr;
+    const T fy = p_.y_v * u * v + p_.y_r * u * r + p_.y_dr * u * u * dr;
+    const T fn = p_.n_v * u * v + p_.n_r * u * r + p_.n_dr * u * u * dr;
     d[1] = i11_ * fy + i12_ * fn;
     d[5] = i21_ * fy + i22_ * fn;
     d[11] = r;
@@ -126,7 +142,10 @@ class NpsAuv2Decoupled : public NpsAuv2Common {
     d[4] = p_.a_qq * q + p_.a_qtheta * theta + p_.b_q * ds;
     d[10] = q;
     // Position, J1 of eq. 2.7.
-    d.segment<3>(6) = NpsAuv2Full::position_rate(x);
+    const std::array<T, 3> pr = NpsAuv2Full::position_rate(x);
+    d[6] = pr[0];
+    d[7] = pr[1];
+    d[8] = pr[2];
     return d;
   }
 
@@ -144,5 +163,6 @@ class NpsAuv2Decoupled : public NpsAuv2Common {
 
 static_assert(DynamicsModel<NpsAuv2Decoupled>);
 static_assert(GridAwareModel<NpsAuv2Decoupled>);
+static_assert(LaneDerivativeModel<NpsAuv2Decoupled>);
 
 }  // namespace sbmpc::models

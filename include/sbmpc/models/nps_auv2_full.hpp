@@ -54,6 +54,7 @@
 ///    input of the model a range and the text names no subset). The bow planes
 ///    enter eqs. 2.21-2.26 only through delta_bp + delta_bs (K_delta_b/2 = 0),
 ///    so sampling both spreads their sum over [-44, 44] deg.
+#include <sbmpc/base/lanes.hpp>
 #include <sbmpc/base/model.hpp>
 #include <sbmpc/base/sin_cos.hpp>
 #include <sbmpc/models/nps_auv2_coefficients.hpp>
@@ -62,6 +63,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string_view>
 
@@ -191,23 +193,47 @@ class NpsAuv2Full : public NpsAuv2Common {
   /// tau(x, u): the right-hand sides of eqs. 2.21-2.26 with the Coriolis /
   /// centripetal terms of their left-hand sides moved over, i.e. M nu_dot = tau.
   [[nodiscard]] Vector6 generalized_forces(const State& x, const Input& in) const {
-    return forces(x, in, Trig(x));
+    const auto a = as_array(x);
+    return to_vector(forces(a, as_array(in), Trig<double>(a)));
   }
 
   /// x' = f(x, u): nu_dot = M^-1 tau (eqs. 2.21-2.26), eta_dot = J(eta) nu (eq. 2.11).
   [[nodiscard]] State derivative(const State& x, const Input& in) const {
-    const Trig t(x);
-    State d;
-    d.head<6>().noalias() = m_inv_ * forces(x, in, t);
-    d.tail<6>() = kinematics(x, t);
+    return to_vector(derivative(as_array(x), as_array(in)));
+  }
+  /// The same for T = double or Lanes<W> (W states, coordinate by coordinate:
+  /// LaneDerivativeModel); one text, so every lane is derivative() bit for bit.
+  template <class T>
+  [[nodiscard]] std::array<T, 12> derivative(const std::array<T, 12>& x, const std::array<T, 5>& in) const {
+    const Trig<T> t(x);
+    const std::array<T, 6> tau = forces(x, in, t);
+    std::array<T, 12> d;
+    for (int i = 0; i < 6; ++i) {  // nu_dot = M^-1 tau, each row summed in column order
+      T s = m_inv_(i, 0) * tau[0];
+      for (int j = 1; j < 6; ++j) s = s + m_inv_(i, j) * tau[static_cast<std::size_t>(j)];
+      d[static_cast<std::size_t>(i)] = s;
+    }
+    const std::array<T, 6> k = kinematics(x, t);
+    for (int i = 0; i < 6; ++i) d[static_cast<std::size_t>(6 + i)] = k[static_cast<std::size_t>(i)];
     return d;
   }
 
   /// Eq. 2.11 (J1 of eq. 2.7, J2 of eq. 2.9): world-frame position and Euler-angle rates.
-  [[nodiscard]] static Vector6 kinematics(const State& x) { return kinematics(x, Trig(x)); }
+  [[nodiscard]] static Vector6 kinematics(const State& x) {
+    const auto a = as_array(x);
+    return to_vector(kinematics(a, Trig<double>(a)));
+  }
 
   /// [x y z]_dot = J1(phi, theta, psi) [u v w] (eq. 2.7, standard ZYX rotation).
-  [[nodiscard]] static Vec<3> position_rate(const State& x) { return position_rate(x, Trig(x)); }
+  [[nodiscard]] static Vec<3> position_rate(const State& x) {
+    const auto a = as_array(x);
+    return to_vector(position_rate(a, Trig<double>(a)));
+  }
+  /// The same for T = double or Lanes<W>.
+  template <class T>
+  [[nodiscard]] static std::array<T, 3> position_rate(const std::array<T, 12>& x) {
+    return position_rate(x, Trig<T>(x));
+  }
 
   [[nodiscard]] Vec<3> position(const State& x) const { return x.segment<3>(6); }
 
@@ -215,6 +241,15 @@ class NpsAuv2Full : public NpsAuv2Common {
   /// is singular at theta = +-90 deg.
   [[nodiscard]] bool valid(const State& x) const {
     return std::abs(x[10]) < max_abs_pitch && x.allFinite();
+  }
+  /// valid() per lane (LaneGuardedModel): finite is |x| <= the largest double (false for inf, NaN).
+  template <int W>
+  [[nodiscard]] LaneMask<W> valid(const std::array<Lanes<W>, 12>& x) const {
+    using L = Lanes<W>;
+    const L largest = L::broadcast(std::numeric_limits<double>::max());
+    LaneMask<W> ok = abs(x[10]) < L::broadcast(max_abs_pitch);
+    for (const L& c : x) ok = ok & (abs(c) <= largest);
+    return ok;
   }
 
   /// Table 4.6: u [0, 2] m/s, v, w [-2, 2] m/s, p, q [-5, 5] deg/s, r [-15, 15] deg/s,
@@ -241,73 +276,90 @@ class NpsAuv2Full : public NpsAuv2Common {
   }
 
  private:
+  template <int N>
+  [[nodiscard]] static std::array<double, N> as_array(const Vec<N>& v) {
+    std::array<double, N> a;
+    for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = v[i];
+    return a;
+  }
+  template <std::size_t N>
+  [[nodiscard]] static Vec<static_cast<int>(N)> to_vector(const std::array<double, N>& a) {
+    Vec<static_cast<int>(N)> v;
+    for (std::size_t i = 0; i < N; ++i) v[static_cast<Eigen::Index>(i)] = a[i];
+    return v;
+  }
+
+  template <class T>
   struct Trig {
-    double sphi, cphi, sth, cth, spsi, cpsi;
-    explicit Trig(const State& x) : Trig(sin_cos(x[9]), sin_cos(x[10]), sin_cos(x[11])) {}
-    Trig(SinCos phi, SinCos theta, SinCos psi)
+    T sphi, cphi, sth, cth, spsi, cpsi;
+    explicit Trig(const std::array<T, 12>& x) : Trig(sin_cos(x[9]), sin_cos(x[10]), sin_cos(x[11])) {}
+    template <class SC>
+    Trig(const SC& phi, const SC& theta, const SC& psi)
         : sphi(phi.sin), cphi(phi.cos), sth(theta.sin), cth(theta.cos), spsi(psi.sin), cpsi(psi.cos) {}
   };
 
-  [[nodiscard]] static Vec<3> position_rate(const State& x, const Trig& t) {
-    const double u = x[0], v = x[1], w = x[2];
-    return Vec<3>(t.cpsi * t.cth * u + (t.cpsi * t.sth * t.sphi - t.spsi * t.cphi) * v +
-                      (t.spsi * t.sphi + t.cpsi * t.cphi * t.sth) * w,
-                  t.spsi * t.cth * u + (t.cphi * t.cpsi + t.sphi * t.sth * t.spsi) * v +
-                      (t.cphi * t.sth * t.spsi - t.cpsi * t.sphi) * w,
-                  -t.sth * u + t.cth * t.sphi * v + t.cphi * t.cth * w);
+  template <class T>
+  [[nodiscard]] static std::array<T, 3> position_rate(const std::array<T, 12>& x, const Trig<T>& t) {
+    const T &u = x[0], &v = x[1], &w = x[2];
+    return {t.cpsi * t.cth * u + (t.cpsi * t.sth * t.sphi - t.spsi * t.cphi) * v +
+                (t.spsi * t.sphi + t.cpsi * t.cphi * t.sth) * w,
+            t.spsi * t.cth * u + (t.cphi * t.cpsi + t.sphi * t.sth * t.spsi) * v +
+                (t.cphi * t.sth * t.spsi - t.cpsi * t.sphi) * w,
+            -t.sth * u + t.cth * t.sphi * v + t.cphi * t.cth * w};
   }
 
-  [[nodiscard]] static Vector6 kinematics(const State& x, const Trig& t) {
-    const double p = x[3], q = x[4], r = x[5];
-    Vector6 k;
-    k.head<3>() = position_rate(x, t);
-    const double a = t.sphi * q + t.cphi * r;  // J2 of eq. 2.9
-    k[3] = p + a * t.sth / t.cth;
-    k[4] = t.cphi * q - t.sphi * r;
-    k[5] = a / t.cth;
-    return k;
+  template <class T>
+  [[nodiscard]] static std::array<T, 6> kinematics(const std::array<T, 12>& x, const Trig<T>& t) {
+    const T &p = x[3], &q = x[4], &r = x[5];
+    const std::array<T, 3> pr = position_rate(x, t);
+    const T a = t.sphi * q + t.cphi * r;  // J2 of eq. 2.9
+    return {pr[0], pr[1], pr[2], p + a * t.sth / t.cth, t.cphi * q - t.sphi * r, a / t.cth};
   }
 
-  [[nodiscard]] static Vector6 forces(const State& x, const Input& in, const Trig& t) {
+  template <class T>
+  [[nodiscard]] static std::array<T, 6> forces(const std::array<T, 12>& x, const std::array<T, 5>& in,
+                                               const Trig<T>& t) {
     using namespace nps_auv2;
     using std::abs;
+    using std::sqrt;
     constexpr double m = mass;
-    const double u = x[0], v = x[1], w = x[2], p = x[3], q = x[4], r = x[5];
-    const double dr = in[0], ds = in[1], dbp = in[2], dbs = in[3];
-    const double n = in[4] * rpm_to_rad_s;  // rpm -> rad/s
+    const T zero = splat<T>(0.0), one = splat<T>(1.0), minus_one = splat<T>(-1.0);
+    const T &u = x[0], &v = x[1], &w = x[2], &p = x[3], &q = x[4], &r = x[5];
+    const T &dr = in[0], &ds = in[1], &dbp = in[2], &dbs = in[3];
+    const T n = in[4] * rpm_to_rad_s;  // rpm -> rad/s
 
-    const double sphi = t.sphi, cphi = t.cphi, sth = t.sth, cth = t.cth;
+    const T &sphi = t.sphi, &cphi = t.cphi, &sth = t.sth, &cth = t.cth;
 
     // Propulsion (below eq. 2.26), in the u -> 0 safe form documented above.
-    const double en = eta_gain * n;                         // eta * u
-    const double sgn_u = u < 0.0 ? -1.0 : 1.0;
-    const double sgn_n = n > 0.0 ? 1.0 : (n < 0.0 ? -1.0 : 0.0);
-    const double u2_xprop = Cd0 * (sgn_u * en * abs(en) - u * u);  // u^2 Xprop
-    const double root_plus_u = std::sqrt(u * u + Ct1 * en * en) + abs(u);  // 0 only if u = n = 0
-    const double u_eps =                                                     // u eps(n)
-        -u + (root_plus_u > 0.0 ? sgn_n * (Ct1 * en * en) / (root_plus_u * eps_denominator) : 0.0);
+    const T en = eta_gain * n;  // eta * u
+    const T sgn_u = select(u < zero, minus_one, one);
+    const T sgn_n = select(n > zero, one, select(n < zero, minus_one, zero));
+    const T u2_xprop = Cd0 * (sgn_u * en * abs(en) - u * u);  // u^2 Xprop
+    const T root_plus_u = sqrt(u * u + Ct1 * en * en) + abs(u);  // 0 only if u = n = 0
+    const T u_eps =                                              // u eps(n)
+        -u + select(root_plus_u > zero, sgn_n * (Ct1 * en * en) / (root_plus_u * eps_denominator), zero);
 
     // Cross-flow drag integrals (eqs. 2.22, 2.23, 2.25, 2.26), rectangle rule.
-    double cy = 0.0, cz = 0.0, cm = 0.0, cn = 0.0;
+    T cy = zero, cz = zero, cm = zero, cn = zero;
     for (int i = 0; i < cross_flow_stations; ++i) {
       const double xl = -0.5 * L + i * cross_flow_dx;
-      const double a = v + xl * r, b = w - xl * q;
-      const double ucf2 = a * a + b * b;
-      if (!(ucf2 > 0.0)) continue;  // limit of the integrand as Ucf -> 0 is 0
-      const double c = (cross_flow_cdy_h * a * a + cross_flow_cdz_b * b * b) / std::sqrt(ucf2);
-      cy += c * a;
-      cz += c * b;
-      cm += c * (w + xl * q) * xl;
-      cn += c * a * xl;
+      const T a = v + xl * r, b = w - xl * q;
+      const T ucf2 = a * a + b * b;
+      const auto flow = ucf2 > zero;  // where Ucf = 0 the integrand's limit is 0: the station adds nothing
+      const T c = (cross_flow_cdy_h * a * a + cross_flow_cdz_b * b * b) / sqrt(ucf2);
+      cy = select(flow, cy + c * a, cy);
+      cz = select(flow, cz + c * b, cz);
+      cm = select(flow, cm + c * (w + xl * q) * xl, cm);
+      cn = select(flow, cn + c * a * xl, cn);
     }
     constexpr double cf = 0.5 * rho * cross_flow_dx;
-    cy *= cf;
-    cz *= cf;
-    cm *= cf;
-    cn *= cf;
+    cy = cy * cf;
+    cz = cz * cf;
+    cm = cm * cf;
+    cn = cn * cf;
 
-    const double uu = u * u;
-    Vector6 tau;
+    const T uu = u * u;
+    std::array<T, 6> tau;
     // Surge, eq. 2.21.
     tau[0] = m * (v * r - w * q + xG * (q * q + r * r) - yG * p * q - zG * p * r) +
              r4 * (X_pp * p * p + X_qq * q * q + X_rr * r * r + X_pr * p * r) +
@@ -361,6 +413,7 @@ class NpsAuv2Full : public NpsAuv2Common {
 
 static_assert(DynamicsModel<NpsAuv2Full>);
 static_assert(GuardedModel<NpsAuv2Full>);
+static_assert(LaneDerivativeModel<NpsAuv2Full> && LaneGuardedModel<NpsAuv2Full>);
 static_assert(GridAwareModel<NpsAuv2Full>);
 
 }  // namespace sbmpc::models

@@ -213,6 +213,11 @@ template <int W>
 /// m ? a : b: select() for code written once for double and for Lanes.
 [[nodiscard, gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }
 
+/// True when m is true in every lane (for a bool, m).
+[[nodiscard, gnu::always_inline]] inline bool all_of(bool m) { return m; }
+template <int W>
+[[nodiscard, gnu::always_inline]] inline bool all_of(const LaneMask<W>& m) { return m.bits() == (1u << W) - 1; }
+
 /// The constant c as a T: c for T = double, every lane c for T = Lanes<W>.
 template <class T>
 [[nodiscard, gnu::always_inline]] inline T splat(double c) {

@@ -347,10 +347,17 @@ class NpsAuv2Full : public NpsAuv2Common {
       const T ucf2 = a * a + b * b;
       const auto flow = ucf2 > zero;  // where Ucf = 0 the integrand's limit is 0: the station adds nothing
       const T c = (cross_flow_cdy_h * a * a + cross_flow_cdz_b * b * b) / sqrt(ucf2);
-      cy = select(flow, cy + c * a, cy);
-      cz = select(flow, cz + c * b, cz);
-      cm = select(flow, cm + c * (w + xl * q) * xl, cm);
-      cn = select(flow, cn + c * a * xl, cn);
+      if (all_of(flow)) {
+        cy = cy + c * a;
+        cz = cz + c * b;
+        cm = cm + c * (w + xl * q) * xl;
+        cn = cn + c * a * xl;
+      } else {
+        cy = select(flow, cy + c * a, cy);
+        cz = select(flow, cz + c * b, cz);
+        cm = select(flow, cm + c * (w + xl * q) * xl, cm);
+        cn = select(flow, cn + c * a * xl, cn);
+      }
     }
     constexpr double cf = 0.5 * rho * cross_flow_dx;
     cy = cy * cf;

@@ -16,7 +16,7 @@
 // guard valid() where it has one; queries go to the same World. For a model
 // with a lane derivative (sbmpc::LaneDerivativeModel: the search integrates two
 // samples in lockstep) the calls are replayed two at a time in Lanes<2>, as
-// the search takes them. (RecordingModel's derivative() hides M's lane one, so
+// the search takes them, with the lane guard. (RecordingModel's derivative() hides M's lane one, so
 // the recorded plan takes one rollout at a time: the same plan, bit for bit,
 // and every step recorded.)
 #include <benchmark/benchmark.h>
@@ -136,9 +136,14 @@ class ReplayRecorder {
             u[static_cast<std::size_t>(j)] = L::load(v);
           }
           const auto d = model_.derivative(x, u);
+          std::array<L, M::state_dim> y;
           for (std::size_t j = 0; j < x.size(); ++j) {
-            const L y = x[j] + dt_ * d[j];
-            benchmark::DoNotOptimize(y);
+            y[j] = x[j] + dt_ * d[j];
+            benchmark::DoNotOptimize(y[j]);
+          }
+          if constexpr (sbmpc::GuardedModel<M>) {  // the lane guard, as the search applies it
+            const unsigned ok = model_.valid(y).bits();
+            benchmark::DoNotOptimize(ok);
           }
         }
       }

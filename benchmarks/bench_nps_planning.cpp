@@ -4,7 +4,10 @@
 // scenarios; counters give the per-scenario plan time (median, mean, p90, max in
 // ms over every plan of the run), the success rate, the median expansions and
 // expansions per second, plus the share of plan time spent in the model and in
-// collision queries (measured by a separate, instrumented pass).
+// collision queries (measured by a separate, instrumented pass; its timed model
+// and world have no lane derivative and no path query, so that pass is the search
+// one rollout and one segment query at a time, not the lane search timed above:
+// bench_planner's BM_PlannerOverheadSec431Full gives the floor of the search as it runs).
 // Targets (issue 4): median under 20 ms (decoupled) and 50 ms (full).
 #include "../examples/common.hpp"
 #include <benchmark/benchmark.h>

@@ -19,6 +19,22 @@ namespace sbmpc {
 template <int N>
 using Vec = Eigen::Matrix<double, N, 1>;
 
+/// v's coordinates as a std::array: the argument of a derivative written once for
+/// double and Lanes (LaneDerivativeModel), called from its Vec overload.
+template <int N>
+[[nodiscard, gnu::always_inline]] inline std::array<double, N> as_array(const Vec<N>& v) {
+  std::array<double, N> a;
+  for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = v[i];
+  return a;
+}
+/// The inverse of as_array().
+template <std::size_t N>
+[[nodiscard, gnu::always_inline]] inline Vec<static_cast<int>(N)> as_vec(const std::array<double, N>& a) {
+  Vec<static_cast<int>(N)> v;
+  for (std::size_t i = 0; i < N; ++i) v[static_cast<Eigen::Index>(i)] = a[i];
+  return v;
+}
+
 inline constexpr double infinity = std::numeric_limits<double>::infinity();
 
 /// Axis-aligned box bounds; an infinite entry means "unbounded" in that coordinate.

@@ -112,14 +112,7 @@ class NpsAuv2Decoupled : public NpsAuv2Common {
   [[nodiscard]] const Params& params() const { return p_; }
 
   [[nodiscard]] State derivative(const State& x, const Input& in) const {
-    std::array<double, 12> xa;
-    std::array<double, 5> ua;
-    for (int i = 0; i < 12; ++i) xa[static_cast<std::size_t>(i)] = x[i];
-    for (int i = 0; i < 5; ++i) ua[static_cast<std::size_t>(i)] = in[i];
-    const std::array<double, 12> da = derivative(xa, ua);
-    State d;
-    for (int i = 0; i < 12; ++i) d[i] = da[static_cast<std::size_t>(i)];
-    return d;
+    return as_vec(derivative(as_array(x), as_array(in)));
   }
   /// The same for T = double or Lanes<W> (W states, coordinate by coordinate:
   /// LaneDerivativeModel); one text, so every lane is derivative() bit for bit.

@@ -194,12 +194,12 @@ class NpsAuv2Full : public NpsAuv2Common {
   /// centripetal terms of their left-hand sides moved over, i.e. M nu_dot = tau.
   [[nodiscard]] Vector6 generalized_forces(const State& x, const Input& in) const {
     const auto a = as_array(x);
-    return to_vector(forces(a, as_array(in), Trig<double>(a)));
+    return as_vec(forces(a, as_array(in), Trig<double>(a)));
   }
 
   /// x' = f(x, u): nu_dot = M^-1 tau (eqs. 2.21-2.26), eta_dot = J(eta) nu (eq. 2.11).
   [[nodiscard]] State derivative(const State& x, const Input& in) const {
-    return to_vector(derivative(as_array(x), as_array(in)));
+    return as_vec(derivative(as_array(x), as_array(in)));
   }
   /// The same for T = double or Lanes<W> (W states, coordinate by coordinate:
   /// LaneDerivativeModel); one text, so every lane is derivative() bit for bit.
@@ -221,13 +221,13 @@ class NpsAuv2Full : public NpsAuv2Common {
   /// Eq. 2.11 (J1 of eq. 2.7, J2 of eq. 2.9): world-frame position and Euler-angle rates.
   [[nodiscard]] static Vector6 kinematics(const State& x) {
     const auto a = as_array(x);
-    return to_vector(kinematics(a, Trig<double>(a)));
+    return as_vec(kinematics(a, Trig<double>(a)));
   }
 
   /// [x y z]_dot = J1(phi, theta, psi) [u v w] (eq. 2.7, standard ZYX rotation).
   [[nodiscard]] static Vec<3> position_rate(const State& x) {
     const auto a = as_array(x);
-    return to_vector(position_rate(a, Trig<double>(a)));
+    return as_vec(position_rate(a, Trig<double>(a)));
   }
   /// The same for T = double or Lanes<W>.
   template <class T>
@@ -276,19 +276,6 @@ class NpsAuv2Full : public NpsAuv2Common {
   }
 
  private:
-  template <int N>
-  [[nodiscard]] static std::array<double, N> as_array(const Vec<N>& v) {
-    std::array<double, N> a;
-    for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = v[i];
-    return a;
-  }
-  template <std::size_t N>
-  [[nodiscard]] static Vec<static_cast<int>(N)> to_vector(const std::array<double, N>& a) {
-    Vec<static_cast<int>(N)> v;
-    for (std::size_t i = 0; i < N; ++i) v[static_cast<Eigen::Index>(i)] = a[i];
-    return v;
-  }
-
   template <class T>
   struct Trig {
     T sphi, cphi, sth, cth, spsi, cpsi;

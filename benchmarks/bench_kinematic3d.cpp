@@ -10,8 +10,9 @@
 //    at grid 0.5 m (the 0.1 m runs take 0.4-0.8 M expansions: examples/03).
 //  - BM_PlanCliffFine: the cliff at the dissertation's grid 0.1 m, as 39 spheres
 //    (/0, sec. 4.2.2: B = 35) and as terrain (/1, also B = 35), with examples/03's
-//    cliff budget of 800000 expansions; one plan each (tens of seconds and about
-//    3 GB each): time, expansions, status, graph bytes and peak resident memory.
+//    cliff budget of 800000 expansions; one plan each (about 10 s and up to 550 MB
+//    each): time, expansions, status, graph bytes and peak resident memory; /x/1 keeps
+//    the dormant edges (the library's default), /x/0 does not (`sbmpc plan`'s planner).
 //  - BM_PlannerOverheadCliff: the fine cliffs' replay floor, the model steps and
 //    collision queries of that plan timed alone (about a minute per row).
 //  - BM_SegmentCliff: one 0.2 m swept-segment query near the cliff for each
@@ -50,7 +51,8 @@ const std::vector<sbmpc::io::TypedScenario<Model>>& sec424() {
   return cases;
 }
 
-/// Every iteration plans all 100 files with one planner rebound to each (as `sbmpc batch` per thread).
+/// Every iteration plans all 100 files with one planner rebound to each (as `sbmpc batch` per
+/// thread: io::ScenarioPlanner, which keeps no dormant edges).
 void plan_family(benchmark::State& state, double g_weight) {
   const auto& cases = sec424();
   sbmpc_bench::FamilyTimes times(cases.size());
@@ -58,6 +60,7 @@ void plan_family(benchmark::State& state, double g_weight) {
   settings.reserve(cases.size());
   for (const auto& c : cases) {
     settings.push_back(c.settings);
+    settings.back().keep_dormant_edges = false;
     if (g_weight > 0) settings.back().g_weight = g_weight;
   }
   std::optional<Planner> planner;
@@ -138,8 +141,12 @@ Case fine_cliff(std::int64_t i) {
 /// baseline (rss_start_bytes: the loaded families and what earlier rows left mapped).
 /// Where that reset fails the label says "process peak": the figure is then the
 /// lifetime peak of the process (run the row alone, --benchmark_filter=BM_PlanCliffFine/1).
+/// The second argument is Settings::keep_dormant_edges: 1 the library's default (an
+/// incremental planner), 0 a planner that only plans (`sbmpc plan`; the same plan,
+/// without the edges dormant at once: dormant_dropped).
 void BM_PlanCliffFine(benchmark::State& state) {
-  const Case c = fine_cliff(state.range(0));
+  Case c = fine_cliff(state.range(0));
+  c.settings.keep_dormant_edges = state.range(1) != 0;
   const bool own_peak = sbmpc_bench::reset_peak_rss();
   const std::size_t rss_start = sbmpc_bench::rss_bytes();
   const Model model;
@@ -162,6 +169,7 @@ void BM_PlanCliffFine(benchmark::State& state) {
   state.counters["node_bytes"] = static_cast<double>(Planner::node_bytes());
   state.counters["edge_bytes"] = static_cast<double>(Planner::edge_bytes());
   state.counters["end_replays"] = static_cast<double>(planner.stats().end_replays);  // edges re-integrated for their end state
+  state.counters["dormant_dropped"] = static_cast<double>(planner.stats().dormant_dropped);
   state.counters["peak_rss_bytes"] = bytes(sbmpc_bench::peak_rss_bytes());
   state.counters["rss_start_bytes"] = bytes(rss_start);
   char grid[16];
@@ -169,7 +177,7 @@ void BM_PlanCliffFine(benchmark::State& state) {
   state.SetLabel(c.name + " B " + std::to_string(c.settings.branching) + " grid " + grid + ": " +
                  std::string(sbmpc::to_string(plan.status)) + (own_peak ? "" : ", process peak"));
 }
-BENCHMARK(BM_PlanCliffFine)->DenseRange(0, 1)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_PlanCliffFine)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kSecond)->Iterations(1);
 
 /// The fine cliffs' floor (benchmarks/replay_floor.hpp): the exact model steps and
 /// collision queries of the BM_PlanCliffFine plan, replayed and timed alone, against that

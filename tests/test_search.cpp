@@ -2,6 +2,7 @@
 // graph, executable plans (re-integration), one node per grid cell, incremental
 // replanning equal to from-scratch search, limits, and no allocation per expansion.
 #include "brute_force_balls.hpp"
+#include "same_plan.hpp"
 #include <sbmpc/core/core.hpp>
 #include <sbmpc/models/kinematic2d.hpp>
 #include <sbmpc/models/kinematic3d.hpp>
@@ -1506,4 +1507,151 @@ TEST_CASE("an unreachable goal ends no_path at the refinement floor", "[search][
   }
   s.max_refinements = 31;
   CHECK_THROWS_WITH((sbmpc::Sbmpo<LatticeModel, Circles>(m, walled, s)), Catch::Contains("max_refinements"));
+}
+
+namespace {
+
+/// Plan `pr` with the dormant edges kept (the default, tested above against Dijkstra,
+/// replay and fresh searches) and without (Settings::keep_dormant_edges false): the
+/// same plan bit for bit, both graphs consistent, and the second short of exactly the
+/// edges it did not store. \return how many it did not store.
+template <class M, class W>
+std::size_t require_same_without_dormant(const M& m, const W& world, sbmpc::Settings<M::state_dim> s,
+                                         const sbmpc::Problem<M>& pr) {
+  s.keep_dormant_edges = true;
+  sbmpc::Sbmpo<M, W> kept(m, world, s);
+  const auto a = kept.plan(pr);
+  s.keep_dormant_edges = false;
+  sbmpc::Sbmpo<M, W> dropped(m, world, s);
+  const auto b = dropped.plan(pr);
+  require_same_plan(a, b);
+  REQUIRE(kept.check_invariants().empty());
+  REQUIRE(dropped.check_invariants().empty());
+  CHECK(kept.stats().dormant_dropped == 0);
+  CHECK(dropped.edge_count() + dropped.stats().dormant_dropped == kept.edge_count());
+  CHECK(dropped.node_count() == kept.node_count());
+  return dropped.stats().dormant_dropped;
+}
+
+}  // namespace
+
+TEST_CASE("without its dormant edges a search makes the same plans in fewer edges", "[search][memory][dormant]") {
+  std::size_t dropped = 0;
+  int plans = 0;
+  SECTION("2-D kinematic, f = 0.8 g + h and g + h, Euler and RK4") {
+    const sbmpc::models::Kinematic2D m;
+    for (unsigned seed = 1; seed <= 16; ++seed) {
+      INFO("seed " << seed);
+      std::mt19937 rng(seed);
+      const Circles world = random_circles(rng, 30, 1.0, 19.0, 0.5, 1.5);
+      sbmpc::Settings<3> s;
+      s.max_expansions = 20000;
+      if (seed % 2 == 0) s.g_weight = 1.0;
+      if (seed % 4 == 1) s.integrator = sbmpc::Integrator::rk4;
+      auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng)),
+                                       sbmpc::Goal<2>{Vec<2>(20, 20), 0.5});
+      if (seed % 3 == 0) pr.input_change = Vec<2>(0.5, 0.1);  // delta-u: an arrival is a state and an input
+      if (!world.point_free(pr.start.head<2>())) continue;
+      dropped += require_same_without_dormant(m, world, s, pr);
+      ++plans;
+    }
+    CHECK(plans >= 12);
+    CHECK(dropped > 1000);
+  }
+  SECTION("2-D kinematic searches that run dry and refine") {
+    const sbmpc::models::Kinematic2D m;
+    for (unsigned seed = 1; seed <= 40; ++seed) {
+      INFO("seed " << seed);
+      auto [world, s, pr] = sparse_kinematic_query(seed, m);
+      if (!world.point_free(Vec<2>(0, 0))) continue;
+      sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> probe(m, world, s);
+      if (probe.plan(pr).refinements == 0) continue;
+      dropped += require_same_without_dormant(m, world, s, pr);
+      ++plans;
+    }
+    CHECK(plans >= 3);
+    CHECK(dropped > 0);
+  }
+  SECTION("3-D kinematic") {
+    const sbmpc::models::Kinematic3D m;
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      INFO("seed " << seed);
+      std::mt19937 rng(100 + seed);
+      std::uniform_real_distribution<double> xy(1.5, 4.0), z(-11.5, -9.5), r(0.3, 0.7);
+      BruteForceBalls<3> world;
+      for (int i = 0; i < 4; ++i) world.balls.push_back({Vec<3>(xy(rng), xy(rng), z(rng)), r(rng)});
+      auto s = sbmpc::default_settings(m);  // B = 25, grid 0.1 m
+      s.g_weight = seed % 2 == 0 ? 1.0 : 0.8;
+      s.max_expansions = 20000;
+      Vec<6> start;
+      start << 0, 0, -10, 0, 0, std::atan2(5.0, 5.0);
+      const auto pr = sbmpc::default_problem(m, start, sbmpc::Goal<3>{Vec<3>(5, 5, -10.5), 0.5});
+      if (!world.point_free(start.head<3>())) continue;
+      dropped += require_same_without_dormant(m, world, s, pr);
+      ++plans;
+    }
+    CHECK(plans >= 4);
+    CHECK(dropped > 100);
+  }
+  SECTION("the lattice: every edge meets its target's state, none is dormant, and the cost is Dijkstra's") {
+    const LatticeModel m;
+    for (unsigned seed = 1; seed <= 10; ++seed) {
+      INFO("seed " << seed);
+      std::mt19937 rng(seed);
+      const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
+      auto s = lattice_settings(12, 3);
+      const auto pr = random_lattice_problem(rng, m);
+      if (!world.point_free(pr.start)) continue;
+      s.keep_dormant_edges = false;
+      sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
+      const auto plan = planner.plan(pr);
+      const double oracle = dijkstra(m, world, planner.samples(), pr.start, pr.goal, 3, pr.state_bounds);
+      if (std::isinf(oracle)) {
+        CHECK(plan.status == sbmpc::PlanStatus::no_path);
+      } else {
+        REQUIRE(plan.status == sbmpc::PlanStatus::success);
+        CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
+      }
+      CHECK(planner.stats().dormant_dropped == 0);
+      CHECK(require_same_without_dormant(m, world, s, pr) == 0);
+      ++plans;
+    }
+    CHECK(plans >= 6);
+  }
+}
+
+TEST_CASE("without its dormant edges a search answers a world change with a fresh plan", "[search][incremental][dormant]") {
+  const sbmpc::models::Kinematic2D m;
+  using Planner = sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>;
+  int changed = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    Circles world = random_circles(rng, 20, 1.0, 19.0, 0.5, 1.2);
+    sbmpc::Settings<3> s;
+    s.max_expansions = 20000;
+    s.keep_dormant_edges = false;
+    const auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0.7), sbmpc::Goal<2>{Vec<2>(20, 20), 0.5});
+    Planner planner(m, world, s);
+    const auto first = planner.plan(pr);
+    if (first.status != sbmpc::PlanStatus::success) continue;
+    CHECK(planner.reroot(first.node_states[1], 0.0) == 0);  // nothing to keep a subtree with
+    // A ball on the plan: added (on_obstacles_added), then another one anywhere (on_world_changed).
+    const Vec<3> mid = first.trajectory[first.trajectory.size() / 2].state;
+    world.balls.push_back({mid.head<2>(), 0.8});
+    CHECK(planner.on_obstacles_added({mid.head<2>().array() - 0.8, mid.head<2>().array() + 0.8}) == 0);
+    const auto after_add = planner.replan();
+    REQUIRE(planner.check_invariants().empty());
+    Planner fresh(m, world, s);
+    require_same_plan(after_add, fresh.plan(pr));
+    if (after_add.status == sbmpc::PlanStatus::success) REQUIRE(sbmpc::verify_plan(m, world, pr, s, after_add));
+    world.balls.erase(world.balls.begin());
+    planner.on_world_changed({Vec<2>(0, 0), Vec<2>(20, 20)});
+    const auto after_change = planner.replan();
+    REQUIRE(planner.check_invariants().empty());
+    Planner fresh2(m, world, s);
+    require_same_plan(after_change, fresh2.plan(pr));
+    ++changed;
+  }
+  CHECK(changed >= 8);
 }

@@ -197,6 +197,9 @@ void bind_planner(py::module_& m) {
                      "Sample doublings allowed when the search runs dry (0: the dissertation's search).")
       .def_readwrite("stall_expansions", &AnySettings::stall_expansions,
                      "Also refine after this many expansions without coming closer to the goal (0: off).")
+      .def_readwrite("keep_dormant_edges", &AnySettings::keep_dormant_edges,
+                     "Keep the edges a world change can wake (True); False: the same plan in less memory, "
+                     "and replan() after a world change plans afresh.")
       .def("__repr__", [](const AnySettings& s) {
         return "Settings(branching=" + std::to_string(s.branching) + ", integrator='" +
                std::string(to_string(s.integrator)) + "', integration_step=" + std::to_string(s.integration_step) +

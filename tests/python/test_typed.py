@@ -215,6 +215,29 @@ def test_world_change_and_replan_avoid_a_new_obstacle():
     assert all(world.segment_free(a, b) for a, b in zip(xy[:-1], xy[1:]))
 
 
+def test_without_dormant_edges_the_same_plan_and_a_fresh_replan():
+    model = sbmpc.Kinematic2D()
+    world = sbmpc.World(2)
+    for c in ([4, 3], [7, 8], [3, 9]):
+        world.add(sbmpc.Sphere(c, 1.0))
+    problem = sbmpc.default_problem(model, [0, 0, math.pi / 4], [12, 12], 0.5)
+    assert sbmpc.Settings().keep_dormant_edges is True
+    kept = sbmpc.Planner(model, world).plan(problem)
+    lean = sbmpc.Planner(model, world, sbmpc.Settings(keep_dormant_edges=False))
+    plan = lean.plan(problem)
+    assert plan.status == "success" and lean.check_invariants() == ""
+    assert (plan.cost, plan.expansions) == (kept.cost, kept.expansions)
+    np.testing.assert_array_equal(plan.controls, kept.controls)
+    # A world change: the lean planner plans afresh, as a new planner on the changed world does.
+    xy = plan.trajectory[:, :2]
+    oid = world.add(sbmpc.Sphere(xy[len(xy) // 2], 1.0))
+    lean.on_world_changed(world.bounds(oid))
+    again = lean.replan()
+    fresh = sbmpc.Planner(model, world).plan(problem)
+    assert again.status == "success" and (again.cost, again.expansions) == (fresh.cost, fresh.expansions)
+    np.testing.assert_array_equal(again.controls, fresh.controls)
+
+
 def test_planner_keeps_its_world_alive():
     model = sbmpc.Kinematic2D()
     planner = sbmpc.Planner(model, sbmpc.World(2))   # no other reference to the world

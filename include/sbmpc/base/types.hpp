@@ -117,6 +117,15 @@ struct Settings {
   /// worse ones (measured in the README), so it is off by default: with 0 a
   /// refined search is never worse than the unrefined one.
   std::size_t stall_expansions = 0;
+  /// Keep the dormant edges (true, the default): an edge into a node that was
+  /// already expanded and that misses the node's exact state takes no part in
+  /// rhs (eq. 3.6), but a world change (on_world_changed(), on_obstacles_added())
+  /// or reroot() can wake it, so the incremental search keeps it. A planner
+  /// that only plans can set false: such an edge is then not stored, which
+  /// gives the same plan, bit for bit, in less memory (the cliff terrain at
+  /// grid 0.1 m: 6.5 M of its 13.6 M edges). With false, after a world change
+  /// replan() plans afresh, and reroot() returns 0 (plan afresh).
+  bool keep_dormant_edges = true;
 
   /// Number of integration steps per edge (control_period / integration_step, rounded).
   [[nodiscard]] int steps_per_edge() const {

@@ -174,8 +174,14 @@ class Sbmpo {
   /// out-edges of every expanded node within `reach` of the region (all nodes when
   /// reach is infinite), drop edges that are now blocked, add those that are now free,
   /// and repair g/rhs with UpdateVertex. Call replan() afterwards.
+  /// Without the dormant edges (Settings::keep_dormant_edges false) the graph cannot be
+  /// repaired: the next replan() plans afresh.
   void on_world_changed(const Region& region, double reach = infinity) {
     if (nodes_.empty()) return;
+    if (!settings_.keep_dormant_edges) {
+      plan_afresh_ = true;
+      return;
+    }
     const auto count = static_cast<std::uint32_t>(nodes_.size());
     for (std::uint32_t v = first_real; v < count; ++v) {
       Node& n = nodes_[v];
@@ -200,8 +206,9 @@ class Sbmpo {
   /// sampling the new start's input is the node's (the input of the edge that
   /// reached it); pass `u`, the input the vehicle applied last, to also require
   /// that it is exactly the node's on the delta-u coordinates (0 otherwise).
+  /// Always 0 without the dormant edges (Settings::keep_dormant_edges false).
   [[nodiscard]] std::size_t reroot(const State& x, double t, const std::optional<Input>& u = std::nullopt) {
-    if (nodes_.empty()) return 0;
+    if (nodes_.empty() || !settings_.keep_dormant_edges) return 0;
     const std::uint32_t r = find_cell(grid_.cell_of(x));
     if (r == StateGrid<S>::npos || !(nodes_[r].x == x)) return 0;
     if (timed && nodes_[r].t != t) return 0;
@@ -331,8 +338,13 @@ class Sbmpo {
   /// out-edges come within `region` are re-derived (each node keeps the
   /// farthest distance its valid edges reach from its position). Call replan() afterwards.
   /// \return the number of nodes re-derived.
+  /// \return 0 without the dormant edges (Settings::keep_dormant_edges false): the next replan() plans afresh.
   std::size_t on_obstacles_added(const Region& region) {
     if (nodes_.empty()) return 0;
+    if (!settings_.keep_dormant_edges) {
+      plan_afresh_ = true;
+      return 0;
+    }
     std::size_t count = 0;
     for (std::uint32_t v = first_real; v < nodes_.size(); ++v) {
       const Node& n = nodes_[v];
@@ -350,6 +362,10 @@ class Sbmpo {
   /// The same with time_limit counted from `t0` (plan() passes its own start).
   [[nodiscard]] PlanType replan(std::chrono::steady_clock::time_point t0) {
     if (nodes_.empty()) throw std::logic_error("Sbmpo::replan: no graph (call plan() first)");
+    if (plan_afresh_) {  // the world changed and the graph lacks its dormant edges
+      const Problem problem = problem_;
+      reset(problem);
+    }
     PlanType out;
     expansions_ = 0;
     stats_ = {};
@@ -380,6 +396,7 @@ class Sbmpo {
     std::size_t dormant_woken = 0;  ///< dormant in-edges made usable again when their target was invalidated
     std::size_t end_replays = 0;    ///< edges re-integrated for their end state (an edge stores only a tag of it)
     std::size_t edge_pool_growths = 0;  ///< times the edge pool was full and grew (realloc, unseen by operator new)
+    std::size_t dormant_dropped = 0;  ///< edges dormant at once and not stored (Settings::keep_dormant_edges false)
   };
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
@@ -550,6 +567,7 @@ class Sbmpo {
 
   void reset(const Problem& problem) {
     problem_ = problem;
+    plan_afresh_ = false;
     samples_.resize(static_cast<std::size_t>(settings_.branching));
     HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
     input_box_ = sampling_bounds(*model_, problem_.input_bounds);
@@ -1102,6 +1120,7 @@ class Sbmpo {
       const std::uint32_t w = target_of(r, cell, own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
+      if (e == npos) continue;  // dormant, not kept (Settings::keep_dormant_edges)
       if (update_targets) update_vertex_via(e, &r.end);  // one more term of the target's eq. 3.6
       else fresh_.push_back({e, r.end});
     }
@@ -1130,7 +1149,7 @@ class Sbmpo {
       const std::uint32_t w = target_of(r, grid_.cell_of(r.end), own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
-      update_vertex(w, e, &r.end);
+      if (e != npos) update_vertex(w, e, &r.end);
     }
   }
 
@@ -1182,8 +1201,17 @@ class Sbmpo {
   }
 
   /// Add the edge from `from` to `to` that applies `sample` and reaches `end` (exact) after `steps`.
+  /// \return its index, or npos when it is dormant at once (its target is expanded and it
+  /// misses the target's state) and Settings::keep_dormant_edges is false: not stored.
   std::uint32_t add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
                          const State& end) {
+    // edge_t_end() and edge_u() of the edge to be (steps == edge_steps(): see Edge).
+    const bool usable = !nodes_[to].expanded ||
+                        same_arrival(end, nodes_[from].t + steps * settings_.integration_step, edge_input(from, sample), to);
+    if (!usable && !settings_.keep_dormant_edges) {
+      ++stats_.dormant_dropped;
+      return npos;
+    }
     std::uint32_t e;
     if (free_edge_ != npos) {
       e = free_edge_;
@@ -1195,16 +1223,15 @@ class Sbmpo {
       edges_.emplace_back();
     }
     Edge& ed = edges_[e];
-    const Node& target = nodes_[to];
     ed = Edge{};
     ed.from = from;
     ed.to = to;
     ed.code = to == goal_id ? (sample << steps_bits_ | steps) & ((std::uint32_t{1} << goal_code_bits) - 1)
                             : sample | end_tag_of(end) << sample_bits;  // steps == steps_per_edge_ (see Edge)
-    ed.next_in = target.first_in;
+    ed.next_in = nodes_[to].first_in;
     ed.next_out = nodes_[from].first_out;
     ed.cost = cost;
-    ed.usable = !target.expanded || same_arrival(end, edge_t_end(ed), edge_u(ed), to);
+    ed.usable = usable;
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
     nodes_[from].first_out = e;
@@ -1307,6 +1334,7 @@ class Sbmpo {
   std::vector<Input> spare_node_u_;     ///< the same for node_u_
   Pool<Edge> spare_edges_;             ///< the same for the kept edges
   std::size_t expansions_ = 0;
+  bool plan_afresh_ = false;  ///< a world change met a graph without dormant edges: replan() resets
   Stats stats_{};
 };
 

@@ -27,11 +27,15 @@ class ScenarioPlanner {
   }
 
   /// Plan a typed scenario and return the core's Plan (node states included).
+  /// It only plans, never replans, so its planner keeps no dormant edges
+  /// (Settings::keep_dormant_edges false: the same plan in less memory).
   template <DynamicsModel M>
   [[nodiscard]] Plan<M::state_dim, M::input_dim> plan_plan(const TypedScenario<M>& s) {
+    Settings<M::state_dim> settings = s.settings;
+    settings.keep_dormant_edges = false;
     auto& slot = std::get<std::optional<Sbmpo<M, collision::World>>>(planners_);
-    if (slot) slot->bind(s.model, *s.world, s.settings);
-    else slot.emplace(s.model, *s.world, s.settings);
+    if (slot) slot->bind(s.model, *s.world, settings);
+    else slot.emplace(s.model, *s.world, settings);
     return slot->plan(s.problem);
   }
 

@@ -75,6 +75,7 @@ struct AnySettings {
   std::size_t max_graph_bytes;
   int max_refinements;
   std::size_t stall_expansions;
+  bool keep_dormant_edges;
 
   /// The library's defaults (Table 4.2), grid empty (the model's).
   AnySettings() : AnySettings(Settings<1>{}) {}
@@ -90,7 +91,8 @@ struct AnySettings {
         time_limit(s.time_limit),
         max_graph_bytes(s.max_graph_bytes),
         max_refinements(s.max_refinements),
-        stall_expansions(s.stall_expansions) {
+        stall_expansions(s.stall_expansions),
+        keep_dormant_edges(s.keep_dormant_edges) {
     if (s.grid_resolution) grid_resolution = Eigen::VectorXd(*s.grid_resolution);
   }
 
@@ -110,6 +112,7 @@ struct AnySettings {
     s.max_graph_bytes = max_graph_bytes;
     s.max_refinements = max_refinements;
     s.stall_expansions = stall_expansions;
+    s.keep_dormant_edges = keep_dormant_edges;
     return s;
   }
 };

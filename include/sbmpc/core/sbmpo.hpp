@@ -275,7 +275,6 @@ class Sbmpo {
         ed.from = remap[old.from];
         ed.to = remap[old.to];
         Node& target = nodes[ed.to];
-        ed.usable = !target.expanded || same_arrival(old, old.to);  // nodes_ is still the old graph
         ed.prev_in = npos;
         ed.next_in = target.first_in;
         ed.next_out = nodes[ed.from].first_out;
@@ -435,7 +434,7 @@ class Sbmpo {
   /// cell, with cells recomputed from the states as floor(x_i * (1 / r_i)) (the
   /// grid's definition, see StateGrid::cell_of) and counted in a std::set
   /// against the grid's own table; (4) every node's rhs is eq. 3.6 recomputed
-  /// over its usable in-edges, an unexpanded node has no dormant in-edge, and
+  /// over its usable in-edges (an unexpanded node's: all of them), and
   /// an expanded node's in-edges are usable exactly when, re-integrated, they
   /// reach its state (at its time, with its input).
   /// O(nodes * B) re-integrations: tests only.
@@ -481,14 +480,18 @@ class Sbmpo {
       double rhs = infinity;
       for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
         const Edge& ed = edges_[e];
-        if (!n.expanded && !ed.usable) return id + ": unexpanded but in-edge " + std::to_string(e) + " is dormant";
-        if (n.expanded && !nodes_[ed.from].stale) {
+        if (nodes_[ed.from].stale) continue;
+        bool used = true;  // unexpanded: every in-edge
+        if (n.expanded) {
+          // What usable() takes (the best in-edge, or a matching end tag confirmed by
+          // re-integration) against what re-integration says.
           const bool reaches = same_arrival(replay_end(ed), edge_t_end(ed), edge_u(ed), v);
-          if (reaches != static_cast<bool>(ed.usable))
-            return id + ": in-edge " + std::to_string(e) + (reaches ? " reaches its state but is dormant"
-                                                                    : " is usable but does not reach its state");
+          used = e == n.best_in || (edge_end_tag(ed) == end_tag_of(n.x) && reaches);
+          if (reaches != used)
+            return id + ": in-edge " + std::to_string(e) + (reaches ? " reaches its state but its end tag differs"
+                                                                    : " is its best but does not reach its state");
         }
-        if (ed.usable && !nodes_[ed.from].stale) rhs = std::min(rhs, nodes_[ed.from].g + ed.cost);
+        if (used) rhs = std::min(rhs, nodes_[ed.from].g + ed.cost);
       }
       if (rhs != n.rhs) return id + ": rhs differs from eq. 3.6 over its usable in-edges";
     }
@@ -532,8 +535,7 @@ class Sbmpo {
     /// a node takes all steps_per_edge_ steps: code = sample | end tag <<
     /// sample_bits, the tag being 17 bits of the hash of the exact state reached
     /// (same_arrival's filter; the goal is never expanded, so needs none).
-    std::uint32_t code : 31 = 0;
-    std::uint32_t usable : 1 = 1;  ///< takes part in rhs: target unexpanded, or end == target state
+    std::uint32_t code = 0;  ///< code_bits of it (whether it takes part in rhs: usable())
     double cost = 0.0;
   };
   static constexpr int code_bits = 31, sample_bits = 14, goal_code_bits = 25;
@@ -739,7 +741,7 @@ class Sbmpo {
       std::uint32_t best = npos;
       for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
         const Edge& ed = edges_[e];
-        if (!ed.usable || nodes_[ed.from].stale) continue;
+        if (nodes_[ed.from].stale || !usable(e)) continue;
         const double val = nodes_[ed.from].g + ed.cost;
         if (val < rhs) {
           rhs = val;
@@ -771,10 +773,11 @@ class Sbmpo {
   /// `fresh` (optional) is e's end state, just integrated.
   void update_vertex_via(std::uint32_t e, const State* fresh = nullptr) {
     const Edge& ed = edges_[e];
-    if (!ed.usable) return;
     const std::uint32_t w = ed.to;
     Node& n = nodes_[w];
-    if (w == start_id || n.stale || nodes_[ed.from].stale ||
+    if (n.stale) return;  // drain_pending() updates it after the invalidation
+    if (!nodes_[ed.from].stale && !usable(e, fresh)) return;
+    if (w == start_id || nodes_[ed.from].stale ||
         (n.best_in != npos && nodes_[edges_[n.best_in].from].stale)) {
       update_vertex(w, e, fresh);
       return;
@@ -837,15 +840,14 @@ class Sbmpo {
         update_vertex(to);
         e = next;
       }
+      // Unexpanded, it uses every in-edge: count those that miss its state (they wake up).
+      for (std::uint32_t e = nodes_[v].first_in; e != npos; e = edges_[e].next_in)
+        if (!nodes_[edges_[e].from].stale && !same_arrival(edges_[e], v)) ++stats_.dormant_woken;
       Node& n = nodes_[v];
       n.stale = false;
       n.expanded = false;
       n.g = infinity;
       n.best_in = npos;
-      for (std::uint32_t e = n.first_in; e != npos; e = edges_[e].next_in) {
-        if (!edges_[e].usable) ++stats_.dormant_woken;
-        edges_[e].usable = true;
-      }
       update_vertex(v);
     }
   }
@@ -1067,10 +1069,7 @@ class Sbmpo {
   }
 
   void generate_neighbors(std::uint32_t v) {
-    // From now on only in-edges reaching exactly this state define rhs.
-    for (std::uint32_t e = nodes_[v].first_in; e != npos; e = edges_[e].next_in)
-      edges_[e].usable = e == nodes_[v].best_in || same_arrival(edges_[e], v);
-    nodes_[v].expanded = true;
+    nodes_[v].expanded = true;  // from now on only in-edges reaching exactly its state define rhs (usable())
     nodes_[v].reach = 0.0;
     add_out_edges(v, 0, /*update_targets=*/false);  // the expansion updates them (Alg. 2)
     ++stats_.generations;
@@ -1164,6 +1163,17 @@ class Sbmpo {
       return false;
     return edge_end(e) == n.x;  // the tags agree: confirm exactly
   }
+  /// Edge e is a term of its target's rhs (eq. 3.6): the target is unexpanded, or e reaches
+  /// its exact state (its best in-edge does: invariant). Dormant otherwise; only an
+  /// invalidation of the target (its out-edges removed, unexpanded again) wakes it up.
+  /// Computed when asked, not stored: an expansion touches none of its in-edges.
+  /// e's source must not be stale; `end` (optional) is e's end state when the caller has it.
+  [[nodiscard]] bool usable(std::uint32_t e, const State* end = nullptr) {
+    const Edge& ed = edges_[e];
+    const Node& n = nodes_[ed.to];
+    if (!n.expanded || e == n.best_in) return true;
+    return end ? same_arrival(*end, edge_t_end(ed), edge_u(ed), ed.to) : same_arrival(ed, ed.to);
+  }
   /// The same for a new edge whose end state `end` and arrival time `t_end` are known.
   [[nodiscard]] bool same_arrival(const State& end, double t_end, const Input& u, std::uint32_t w) const {
     const Node& n = nodes_[w];
@@ -1206,9 +1216,9 @@ class Sbmpo {
   std::uint32_t add_edge(std::uint32_t from, std::uint32_t to, std::uint32_t sample, std::uint32_t steps, double cost,
                          const State& end) {
     // edge_t_end() and edge_u() of the edge to be (steps == edge_steps(): see Edge).
-    const bool usable = !nodes_[to].expanded ||
-                        same_arrival(end, nodes_[from].t + steps * settings_.integration_step, edge_input(from, sample), to);
-    if (!usable && !settings_.keep_dormant_edges) {
+    const bool reaches = !nodes_[to].expanded ||
+                         same_arrival(end, nodes_[from].t + steps * settings_.integration_step, edge_input(from, sample), to);
+    if (!reaches && !settings_.keep_dormant_edges) {
       ++stats_.dormant_dropped;
       return npos;
     }
@@ -1231,7 +1241,6 @@ class Sbmpo {
     ed.next_in = nodes_[to].first_in;
     ed.next_out = nodes_[from].first_out;
     ed.cost = cost;
-    ed.usable = usable;
     if (ed.next_in != npos) edges_[ed.next_in].prev_in = e;
     nodes_[to].first_in = e;
     nodes_[from].first_out = e;

@@ -182,9 +182,11 @@ BENCHMARK(BM_PlanCliffFine)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kSec
 /// The fine cliffs' floor (benchmarks/replay_floor.hpp): the exact model steps and
 /// collision queries of the BM_PlanCliffFine plan, replayed and timed alone, against that
 /// plan's time (one plan each: about a minute a row). floor_s bounds what this search,
-/// with these settings and expansions, can reach; overhead_pct is the rest's share.
+/// with these settings and expansions, can reach; overhead_pct is the rest's share. The
+/// plan keeps no dormant edges, as `sbmpc plan` (the same steps and queries either way).
 void BM_PlannerOverheadCliff(benchmark::State& state) {
-  const Case c = fine_cliff(state.range(0));
+  Case c = fine_cliff(state.range(0));
+  c.settings.keep_dormant_edges = false;
   const Model model;
   const World world = make_world(c);
   double plan_s = 0.0;

@@ -21,7 +21,9 @@
 ///  - Before a node is expanded, a cheaper edge into its cell replaces its
 ///    state (Fig. 3.7). Once expanded, its out-edges start from its state, so
 ///    only incoming edges that reach exactly that state take part in rhs
-///    (eq. 3.6); the others are kept dormant. (With a model whose states are
+///    (eq. 3.6: usable(), asked when an edge is used, not stored); the others
+///    are kept dormant (Settings::keep_dormant_edges: a planner that only plans
+///    does not store those dormant from the start). (With a model whose states are
 ///    path-independent, e.g. a lattice, every edge is exact and the search is
 ///    plain LPA*.) An expanded node changes state only when its best incoming
 ///    edge disappears (world change, or its source's own state changed): then

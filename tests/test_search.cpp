@@ -13,6 +13,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <random>
 #include <sstream>
@@ -1533,15 +1534,31 @@ std::size_t require_same_without_dormant(const M& m, const W& world, sbmpc::Sett
   return dropped.stats().dormant_dropped;
 }
 
+/// Runs `plan_seed(seed)` for seeds 1..seeds (it returns the edges not stored, or
+/// nullopt for a seed it skips) and requires at least `min_plans` plans and at
+/// least `min_dropped` edges not stored over them.
+template <class F>
+void over_seeds(unsigned seeds, int min_plans, std::size_t min_dropped, F&& plan_seed) {
+  std::size_t dropped = 0;
+  int plans = 0;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
+    INFO("seed " << seed);
+    if (const std::optional<std::size_t> d = plan_seed(seed)) {
+      dropped += *d;
+      ++plans;
+    }
+  }
+  CHECK(plans >= min_plans);
+  CHECK(dropped >= min_dropped);
+}
+
 }  // namespace
 
 TEST_CASE("without its dormant edges a search makes the same plans in fewer edges", "[search][memory][dormant]") {
-  std::size_t dropped = 0;
-  int plans = 0;
+  using Dropped = std::optional<std::size_t>;
   SECTION("2-D kinematic, f = 0.8 g + h and g + h, Euler and RK4") {
     const sbmpc::models::Kinematic2D m;
-    for (unsigned seed = 1; seed <= 16; ++seed) {
-      INFO("seed " << seed);
+    over_seeds(16, 12, 1000, [&](unsigned seed) -> Dropped {
       std::mt19937 rng(seed);
       const Circles world = random_circles(rng, 30, 1.0, 19.0, 0.5, 1.5);
       sbmpc::Settings<3> s;
@@ -1551,31 +1568,23 @@ TEST_CASE("without its dormant edges a search makes the same plans in fewer edge
       auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, std::uniform_real_distribution<double>(0, 1.5)(rng)),
                                        sbmpc::Goal<2>{Vec<2>(20, 20), 0.5});
       if (seed % 3 == 0) pr.input_change = Vec<2>(0.5, 0.1);  // delta-u: an arrival is a state and an input
-      if (!world.point_free(pr.start.head<2>())) continue;
-      dropped += require_same_without_dormant(m, world, s, pr);
-      ++plans;
-    }
-    CHECK(plans >= 12);
-    CHECK(dropped > 1000);
+      if (!world.point_free(pr.start.head<2>())) return std::nullopt;
+      return require_same_without_dormant(m, world, s, pr);
+    });
   }
   SECTION("2-D kinematic searches that run dry and refine") {
     const sbmpc::models::Kinematic2D m;
-    for (unsigned seed = 1; seed <= 40; ++seed) {
-      INFO("seed " << seed);
+    over_seeds(40, 3, 1, [&](unsigned seed) -> Dropped {
       auto [world, s, pr] = sparse_kinematic_query(seed, m);
-      if (!world.point_free(Vec<2>(0, 0))) continue;
+      if (!world.point_free(Vec<2>(0, 0))) return std::nullopt;
       sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles> probe(m, world, s);
-      if (probe.plan(pr).refinements == 0) continue;
-      dropped += require_same_without_dormant(m, world, s, pr);
-      ++plans;
-    }
-    CHECK(plans >= 3);
-    CHECK(dropped > 0);
+      if (probe.plan(pr).refinements == 0) return std::nullopt;
+      return require_same_without_dormant(m, world, s, pr);
+    });
   }
   SECTION("3-D kinematic") {
     const sbmpc::models::Kinematic3D m;
-    for (unsigned seed = 1; seed <= 6; ++seed) {
-      INFO("seed " << seed);
+    over_seeds(6, 4, 100, [&](unsigned seed) -> Dropped {
       std::mt19937 rng(100 + seed);
       std::uniform_real_distribution<double> xy(1.5, 4.0), z(-11.5, -9.5), r(0.3, 0.7);
       BruteForceBalls<3> world;
@@ -1586,22 +1595,18 @@ TEST_CASE("without its dormant edges a search makes the same plans in fewer edge
       Vec<6> start;
       start << 0, 0, -10, 0, 0, std::atan2(5.0, 5.0);
       const auto pr = sbmpc::default_problem(m, start, sbmpc::Goal<3>{Vec<3>(5, 5, -10.5), 0.5});
-      if (!world.point_free(start.head<3>())) continue;
-      dropped += require_same_without_dormant(m, world, s, pr);
-      ++plans;
-    }
-    CHECK(plans >= 4);
-    CHECK(dropped > 100);
+      if (!world.point_free(start.head<3>())) return std::nullopt;
+      return require_same_without_dormant(m, world, s, pr);
+    });
   }
   SECTION("the lattice: every edge meets its target's state, none is dormant, and the cost is Dijkstra's") {
     const LatticeModel m;
-    for (unsigned seed = 1; seed <= 10; ++seed) {
-      INFO("seed " << seed);
+    over_seeds(10, 6, 0, [&](unsigned seed) -> Dropped {
       std::mt19937 rng(seed);
       const Circles world = random_circles(rng, 12, 3.0, 27.0, 0.5, 2.5);
       auto s = lattice_settings(12, 3);
       const auto pr = random_lattice_problem(rng, m);
-      if (!world.point_free(pr.start)) continue;
+      if (!world.point_free(pr.start)) return std::nullopt;
       s.keep_dormant_edges = false;
       sbmpc::Sbmpo<LatticeModel, Circles> planner(m, world, s);
       const auto plan = planner.plan(pr);
@@ -1613,45 +1618,42 @@ TEST_CASE("without its dormant edges a search makes the same plans in fewer edge
         CHECK(plan.cost == Approx(oracle).epsilon(1e-12));
       }
       CHECK(planner.stats().dormant_dropped == 0);
-      CHECK(require_same_without_dormant(m, world, s, pr) == 0);
-      ++plans;
-    }
-    CHECK(plans >= 6);
+      const std::size_t dropped = require_same_without_dormant(m, world, s, pr);
+      CHECK(dropped == 0);
+      return dropped;
+    });
   }
 }
 
 TEST_CASE("without its dormant edges a search answers a world change with a fresh plan", "[search][incremental][dormant]") {
   const sbmpc::models::Kinematic2D m;
   using Planner = sbmpc::Sbmpo<sbmpc::models::Kinematic2D, Circles>;
-  int changed = 0;
-  for (unsigned seed = 1; seed <= 10; ++seed) {
-    INFO("seed " << seed);
+  sbmpc::Settings<3> s;
+  s.max_expansions = 20000;
+  s.keep_dormant_edges = false;
+  const auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0.7), sbmpc::Goal<2>{Vec<2>(20, 20), 0.5});
+  // Each seed: a plan, a ball added on it (on_obstacles_added), then another removed
+  // (on_world_changed); each replan() must be what a new planner finds on that world.
+  over_seeds(10, 8, 1, [&](unsigned seed) -> std::optional<std::size_t> {
     std::mt19937 rng(seed);
     Circles world = random_circles(rng, 20, 1.0, 19.0, 0.5, 1.2);
-    sbmpc::Settings<3> s;
-    s.max_expansions = 20000;
-    s.keep_dormant_edges = false;
-    const auto pr = sbmpc::default_problem(m, Vec<3>(0, 0, 0.7), sbmpc::Goal<2>{Vec<2>(20, 20), 0.5});
     Planner planner(m, world, s);
     const auto first = planner.plan(pr);
-    if (first.status != sbmpc::PlanStatus::success) continue;
+    if (first.status != sbmpc::PlanStatus::success) return std::nullopt;
+    const std::size_t dropped = planner.stats().dormant_dropped;
     CHECK(planner.reroot(first.node_states[1], 0.0) == 0);  // nothing to keep a subtree with
-    // A ball on the plan: added (on_obstacles_added), then another one anywhere (on_world_changed).
-    const Vec<3> mid = first.trajectory[first.trajectory.size() / 2].state;
-    world.balls.push_back({mid.head<2>(), 0.8});
-    CHECK(planner.on_obstacles_added({mid.head<2>().array() - 0.8, mid.head<2>().array() + 0.8}) == 0);
+    const Vec<2> mid = first.trajectory[first.trajectory.size() / 2].state.head<2>();
+    world.balls.push_back({mid, 0.8});
+    CHECK(planner.on_obstacles_added({mid.array() - 0.8, mid.array() + 0.8}) == 0);
     const auto after_add = planner.replan();
     REQUIRE(planner.check_invariants().empty());
-    Planner fresh(m, world, s);
-    require_same_plan(after_add, fresh.plan(pr));
+    require_same_plan(after_add, Planner(m, world, s).plan(pr));
     if (after_add.status == sbmpc::PlanStatus::success) REQUIRE(sbmpc::verify_plan(m, world, pr, s, after_add));
     world.balls.erase(world.balls.begin());
     planner.on_world_changed({Vec<2>(0, 0), Vec<2>(20, 20)});
     const auto after_change = planner.replan();
     REQUIRE(planner.check_invariants().empty());
-    Planner fresh2(m, world, s);
-    require_same_plan(after_change, fresh2.plan(pr));
-    ++changed;
-  }
-  CHECK(changed >= 8);
+    require_same_plan(after_change, Planner(m, world, s).plan(pr));
+    return dropped;
+  });
 }

@@ -278,17 +278,20 @@ inline std::vector<Case> named_cases() {
 }
 
 /// One planner for a sequence of cases: rebound (Sbmpo::bind) to each case's
-/// world and settings, so its pools, heap and grid are reused.
+/// world and settings, so its pools, heap and grid are reused. It only plans, so
+/// it keeps no dormant edges (Settings::keep_dormant_edges false: the same plans).
 class CasePlanner {
  public:
   CasePlanner() = default;
   CasePlanner(const CasePlanner&) = delete;  // the planner points at model_
   CasePlanner& operator=(const CasePlanner&) = delete;
   [[nodiscard]] Plan plan(const Case& c, const World& world) {
+    sbmpc::Settings<6> settings = c.settings;
+    settings.keep_dormant_edges = false;
     if (planner_)
-      planner_->bind(model_, world, c.settings);
+      planner_->bind(model_, world, settings);
     else
-      planner_.emplace(model_, world, c.settings);
+      planner_.emplace(model_, world, settings);
     return planner_->plan(c.problem);
   }
 

@@ -53,12 +53,12 @@ TEST_CASE("one node per cell; only occupied cells stored; growth keeps entries",
   // home slot, most of them at this load; any other guess has the cell's 32 hash bits.
   std::size_t home = 0;
   for (const auto& [c, n] : oracle) {
-    const auto guess = g.likely_node(c);
+    const auto guess = g.likely_node(StateGrid<2>::hash(c));
     if (guess == n) ++home;
     else if (guess != StateGrid<2>::npos) REQUIRE(StateGrid<2>::hash(cells.at(guess)) == StateGrid<2>::hash(c));
   }
   CHECK(home * 2 > oracle.size());
-  CHECK(StateGrid<2>(Vec<2>::Constant(0.3)).likely_node(oracle.begin()->first) == StateGrid<2>::npos);  // empty
+  CHECK(StateGrid<2>(Vec<2>::Constant(0.3)).likely_node(StateGrid<2>::hash(oracle.begin()->first)) == StateGrid<2>::npos);  // empty
   g.clear();
   CHECK(g.size() == 0);
   CHECK(g.find(oracle.begin()->first, cell_of_node) == StateGrid<2>::npos);
@@ -106,5 +106,5 @@ TEST_CASE("cells whose stored hash bits collide stay distinct", "[grid]") {
   CHECK(g.size() == 2);
   CHECK(g.find(a, cell_of_node) == 0);
   CHECK(g.find(b, cell_of_node) == 1);
-  CHECK(g.likely_node(b) == 0);  // a guess by hash bits only: a's node holds b's home slot
+  CHECK(g.likely_node(StateGrid<2>::hash(b)) == 0);  // a guess by hash bits only: a's node holds b's home slot
 }

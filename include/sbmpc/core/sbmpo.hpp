@@ -1049,16 +1049,19 @@ class Sbmpo {
   std::uint32_t find_or_insert_cell(const typename StateGrid<S>::Cell& cell, std::uint32_t new_node) {
     return grid_.find_or_insert(cell, new_node, node_cell());
   }
+  std::uint32_t find_or_insert_cell(const typename StateGrid<S>::Cell& cell, std::uint32_t hash, std::uint32_t new_node) {
+    return grid_.find_or_insert(cell, hash, new_node, node_cell());
+  }
 
   /// Target node of a valid rollout from node v: the goal, an existing node in
-  /// the end state's cell (`cell`, unused for the goal), or a new node; npos for a
-  /// self-loop into v's own cell.
-  std::uint32_t target_of(const Rollout& r, const typename StateGrid<S>::Cell& cell,
+  /// the end state's cell (`cell`, whose StateGrid::hash() is `hash`; unused for the
+  /// goal), or a new node; npos for a self-loop into v's own cell.
+  std::uint32_t target_of(const Rollout& r, const typename StateGrid<S>::Cell& cell, std::uint32_t hash,
                           const typename StateGrid<S>::Cell& own_cell) {
     if (r.goal) return goal_id;
     if (cell == own_cell) return npos;
     const auto fresh = static_cast<std::uint32_t>(nodes_.size());
-    const std::uint32_t w = find_or_insert_cell(cell, fresh);
+    const std::uint32_t w = find_or_insert_cell(cell, hash, fresh);
     if (w == fresh) {
       Node n;
       n.x = r.end;
@@ -1092,8 +1095,9 @@ class Sbmpo {
       if (!r.valid) return;
       nodes_[v].reach = std::max(nodes_[v].reach, r.extent);
       const auto cell = grid_.cell_of(r.end);
-      if (!r.goal) grid_.prefetch(cell);
-      rolled_.push_back({s, r, cell});
+      const std::uint32_t hash = StateGrid<S>::hash(cell);  // once per edge: prefetch, guess, insert
+      if (!r.goal) grid_.prefetch(hash);
+      rolled_.push_back({s, r, cell, hash});
     };
     const auto count = static_cast<std::uint32_t>(samples_.size());
     std::uint32_t s = first;
@@ -1110,15 +1114,15 @@ class Sbmpo {
       }
     }
     for (; s < count; ++s) keep(s, rollout(nodes_[v].x, nodes_[v].t, edge_input(v, s)));
-    for (const auto& [s, r, cell] : rolled_) {
+    for (const auto& [s, r, cell, hash] : rolled_) {
       if (r.goal) continue;
-      const std::uint32_t w = grid_.likely_node(cell);
+      const std::uint32_t w = grid_.likely_node(hash);
       if (w == npos) continue;
       sbmpc::prefetch(&nodes_[w].x);
       sbmpc::prefetch(&nodes_[w].first_in);
     }
-    for (const auto& [s, r, cell] : rolled_) {
-      const std::uint32_t w = target_of(r, cell, own_cell);
+    for (const auto& [s, r, cell, hash] : rolled_) {
+      const std::uint32_t w = target_of(r, cell, hash, own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
       if (e == npos) continue;  // dormant, not kept (Settings::keep_dormant_edges)
@@ -1147,7 +1151,8 @@ class Sbmpo {
         update_vertex(to);
       }
       if (!r.valid) continue;
-      const std::uint32_t w = target_of(r, grid_.cell_of(r.end), own_cell);
+      const auto cell = grid_.cell_of(r.end);
+      const std::uint32_t w = target_of(r, cell, StateGrid<S>::hash(cell), own_cell);
       if (w == npos) continue;
       const std::uint32_t e = add_edge(v, w, s, r.steps, r.cost, r.end);
       if (e != npos) update_vertex(w, e, &r.end);
@@ -1334,6 +1339,7 @@ class Sbmpo {
     std::uint32_t sample;
     Rollout r;
     typename StateGrid<S>::Cell cell;  ///< of r.end (unused for the goal)
+    std::uint32_t hash;                ///< StateGrid::hash(cell)
   };
   std::vector<Rolled> rolled_;  ///< an expansion's valid rollouts, before they become edges (add_out_edges)
   std::vector<std::uint32_t> path_;  ///< scratch for extract()

@@ -73,8 +73,12 @@ class StateGrid {
   /// Node index for `cell`; when the cell is empty, stores `new_node` and returns it.
   template <class CellOfNode>
   std::uint32_t find_or_insert(const Cell& cell, std::uint32_t new_node, CellOfNode&& cell_of_node) {
+    return find_or_insert(cell, hash(cell), new_node, cell_of_node);
+  }
+  /// The same with `h` = hash(cell) already computed (an expansion hashes each end cell once).
+  template <class CellOfNode>
+  std::uint32_t find_or_insert(const Cell& cell, std::uint32_t h, std::uint32_t new_node, CellOfNode&& cell_of_node) {
     if ((size_ + 1) * 2 > slots_.size()) grow();
-    const auto h = hash(cell);
     for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       Slot& s = slots_[i];
       if (s.node == npos) {
@@ -87,15 +91,16 @@ class StateGrid {
     }
   }
 
-  /// Start loading `cell`'s home slot into the cache (a hint: the table is unchanged).
-  void prefetch(const Cell& cell) const {
-    if (!slots_.empty()) sbmpc::prefetch(&slots_[hash(cell) & mask_]);
+  /// Start loading the home slot of the cell whose hash() is `h` into the cache (a
+  /// hint: the table is unchanged).
+  void prefetch(std::uint32_t h) const {
+    if (!slots_.empty()) sbmpc::prefetch(&slots_[h & mask_]);
   }
-  /// The node in `cell`'s home slot when the slot's hash bits are `cell`'s, else
-  /// npos: a guess for prefetching only (the cell is not compared; see find()).
-  [[nodiscard]] std::uint32_t likely_node(const Cell& cell) const {
+  /// The node in the home slot of the cell whose hash() is `h` when the slot's hash
+  /// bits are `h`, else npos: a guess for prefetching only (the cell is not
+  /// compared; see find()).
+  [[nodiscard]] std::uint32_t likely_node(std::uint32_t h) const {
     if (slots_.empty()) return npos;
-    const auto h = hash(cell);
     const Slot& s = slots_[h & mask_];
     return s.hash == h ? s.node : npos;
   }

@@ -59,8 +59,7 @@ void plan_family(benchmark::State& state, double g_weight) {
   std::vector<sbmpc::Settings<6>> settings;  // each file's, with the g_weight override
   settings.reserve(cases.size());
   for (const auto& c : cases) {
-    settings.push_back(c.settings);
-    settings.back().keep_dormant_edges = false;
+    settings.push_back(sbmpc::plan_only(c.settings));
     if (g_weight > 0) settings.back().g_weight = g_weight;
   }
   std::optional<Planner> planner;
@@ -186,7 +185,7 @@ BENCHMARK(BM_PlanCliffFine)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kSec
 /// plan keeps no dormant edges, as `sbmpc plan` (the same steps and queries either way).
 void BM_PlannerOverheadCliff(benchmark::State& state) {
   Case c = fine_cliff(state.range(0));
-  c.settings.keep_dormant_edges = false;
+  c.settings = sbmpc::plan_only(c.settings);
   const Model model;
   const World world = make_world(c);
   double plan_s = 0.0;

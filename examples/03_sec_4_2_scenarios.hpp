@@ -286,8 +286,7 @@ class CasePlanner {
   CasePlanner(const CasePlanner&) = delete;  // the planner points at model_
   CasePlanner& operator=(const CasePlanner&) = delete;
   [[nodiscard]] Plan plan(const Case& c, const World& world) {
-    sbmpc::Settings<6> settings = c.settings;
-    settings.keep_dormant_edges = false;
+    const sbmpc::Settings<6> settings = sbmpc::plan_only(c.settings);
     if (planner_)
       planner_->bind(model_, world, settings);
     else

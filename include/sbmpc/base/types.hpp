@@ -133,6 +133,15 @@ struct Settings {
   }
 };
 
+/// `s` for a planner that only plans and never replans (io::ScenarioPlanner, the
+/// examples' and benchmarks' family planners): keep_dormant_edges false, the same
+/// plans in less memory.
+template <int StateDim>
+[[nodiscard]] Settings<StateDim> plan_only(Settings<StateDim> s) {
+  s.keep_dormant_edges = false;
+  return s;
+}
+
 /// A piecewise-constant control held for `duration` seconds from time `t`.
 template <int InputDim>
 struct ControlSegment {

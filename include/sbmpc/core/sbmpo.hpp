@@ -177,11 +177,11 @@ class Sbmpo {
   /// reach is infinite), drop edges that are now blocked, add those that are now free,
   /// and repair g/rhs with UpdateVertex. Call replan() afterwards.
   /// Without the dormant edges (Settings::keep_dormant_edges false) the graph cannot be
-  /// repaired: the next replan() plans afresh.
+  /// repaired: it is discarded, and replan() plans afresh.
   void on_world_changed(const Region& region, double reach = infinity) {
     if (nodes_.empty()) return;
     if (!settings_.keep_dormant_edges) {
-      plan_afresh_ = true;
+      restart();
       return;
     }
     const auto count = static_cast<std::uint32_t>(nodes_.size());
@@ -343,7 +343,7 @@ class Sbmpo {
   std::size_t on_obstacles_added(const Region& region) {
     if (nodes_.empty()) return 0;
     if (!settings_.keep_dormant_edges) {
-      plan_afresh_ = true;
+      restart();
       return 0;
     }
     std::size_t count = 0;
@@ -363,10 +363,6 @@ class Sbmpo {
   /// The same with time_limit counted from `t0` (plan() passes its own start).
   [[nodiscard]] PlanType replan(std::chrono::steady_clock::time_point t0) {
     if (nodes_.empty()) throw std::logic_error("Sbmpo::replan: no graph (call plan() first)");
-    if (plan_afresh_) {  // the world changed and the graph lacks its dormant edges
-      const Problem problem = problem_;
-      reset(problem);
-    }
     PlanType out;
     expansions_ = 0;
     stats_ = {};
@@ -569,9 +565,14 @@ class Sbmpo {
     double extent = 0.0;  ///< farthest distance of the edge's positions from the first
   };
 
+  /// A graph without dormant edges after a world change: start the search of the same problem again.
+  void restart() {
+    const Problem problem = problem_;
+    reset(problem);
+  }
+
   void reset(const Problem& problem) {
     problem_ = problem;
-    plan_afresh_ = false;
     samples_.resize(static_cast<std::size_t>(settings_.branching));
     HaltonSampler<I> sampler;  // index 1 onwards (Sec. 3.3.1.1)
     input_box_ = sampling_bounds(*model_, problem_.input_bounds);
@@ -1351,7 +1352,6 @@ class Sbmpo {
   std::vector<Input> spare_node_u_;     ///< the same for node_u_
   Pool<Edge> spare_edges_;             ///< the same for the kept edges
   std::size_t expansions_ = 0;
-  bool plan_afresh_ = false;  ///< a world change met a graph without dormant edges: replan() resets
   Stats stats_{};
 };
 

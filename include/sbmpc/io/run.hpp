@@ -31,8 +31,7 @@ class ScenarioPlanner {
   /// (Settings::keep_dormant_edges false: the same plan in less memory).
   template <DynamicsModel M>
   [[nodiscard]] Plan<M::state_dim, M::input_dim> plan_plan(const TypedScenario<M>& s) {
-    Settings<M::state_dim> settings = s.settings;
-    settings.keep_dormant_edges = false;
+    const Settings<M::state_dim> settings = plan_only(s.settings);
     auto& slot = std::get<std::optional<Sbmpo<M, collision::World>>>(planners_);
     if (slot) slot->bind(s.model, *s.world, settings);
     else slot.emplace(s.model, *s.world, settings);

@@ -24,7 +24,7 @@ function(sbmpc_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:")
 endfunction()
 
-sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_search.cpp alloc_counter.cpp)
+sbmpc_add_test(test_core CORE test_halton.cpp test_heap.cpp test_grid.cpp test_pool.cpp test_search.cpp alloc_counter.cpp)
 sbmpc_add_test(test_replay_exact CORE test_replay_exact.cpp)
 sbmpc_add_test(test_models CORE test_kinematic2d.cpp test_sin_cos.cpp test_lanes.cpp)
 # The lanes once more with their portable loops (what a target without SSE2 compiles).

@@ -1,12 +1,14 @@
 #pragma once
 /// \file
 /// The search graph's edge pool: a growable array of trivially copyable
-/// elements that grows with std::realloc. std::vector grows by allocating a
+/// elements that grows without a second copy. std::vector grows by allocating a
 /// second buffer and copying into it, so a large graph briefly holds its old
 /// and its new buffer (the peak memory of a big search is set by its last
-/// doubling). The C library can grow a large block in place or move it by
-/// remapping its pages (glibc: mremap), without that copy; elsewhere realloc
-/// copies, as the vector did. Indexing is a vector's.
+/// doubling). A small pool grows with std::realloc; a large one is a mapping on
+/// huge pages whose pages move to the grown range (huge_pages::grow(), mremap).
+/// Indexing is a vector's.
+#include <sbmpc/core/huge_pages.hpp>
+
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
@@ -39,7 +41,7 @@ class Pool {
     swap(o);
     return *this;
   }
-  ~Pool() { std::free(data_); }
+  ~Pool() { huge_pages::release(data_, capacity_ * sizeof(T)); }
 
   [[nodiscard]] T& operator[](std::size_t i) { return data_[i]; }
   [[nodiscard]] const T& operator[](std::size_t i) const { return data_[i]; }
@@ -71,9 +73,8 @@ class Pool {
  private:
   void regrow(std::size_t n) {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_alloc();
-    void* p = std::realloc(static_cast<void*>(data_), n * sizeof(T));
-    if (p == nullptr) throw std::bad_alloc();  // data_ is still valid
-    data_ = static_cast<T*>(p);
+    // data_ is still valid when this throws
+    data_ = static_cast<T*>(huge_pages::grow(data_, capacity_ * sizeof(T), n * sizeof(T), size_ * sizeof(T)));
     capacity_ = n;
   }
 

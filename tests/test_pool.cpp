@@ -111,7 +111,7 @@ TEST_CASE("huge_pages::grow keeps the used bytes across every kind of block") {
 }
 
 TEST_CASE("a large vector with the huge-page allocator is one the kernel may back with huge pages") {
-  std::vector<std::uint32_t, hp::Allocator<std::uint32_t>> v;
+  hp::Vector<std::uint32_t> v;
   for (std::uint32_t i = 0; i < 4'000'000; ++i) v.push_back(i * 7u);  // 16 MB
   for (std::uint32_t i = 0; i < 4'000'000; ++i) REQUIRE(v[i] == i * 7u);
   if (!hp::available) return;
@@ -122,7 +122,7 @@ TEST_CASE("a large vector with the huge-page allocator is one the kernel may bac
   // With THP "madvise" (Debian's default) only regions marked MADV_HUGEPAGE qualify.
   if ((mode == "madvise" || mode == "always") && !eligible.empty()) REQUIRE(eligible.find('1') != std::string::npos);
   if (mode == "madvise") {  // and a small block, from malloc, is not marked
-    const std::vector<std::uint32_t, hp::Allocator<std::uint32_t>> small(100, 1u);
+    const hp::Vector<std::uint32_t> small(100, 1u);
     REQUIRE(thp_eligible(small.data()).find('1') == std::string::npos);
   }
 }

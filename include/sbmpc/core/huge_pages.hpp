@@ -19,6 +19,7 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -47,9 +48,9 @@ inline constexpr bool available = true;
   if (raw == MAP_FAILED) return nullptr;
   const auto begin = reinterpret_cast<std::uintptr_t>(raw);
   const std::uintptr_t aligned = (begin + huge_page - 1) & ~(std::uintptr_t{huge_page} - 1);
+  const std::uintptr_t end = begin + size + huge_page;  // keep [aligned, aligned + size)
   if (aligned > begin) ::munmap(raw, aligned - begin);
-  const std::uintptr_t tail = begin + size + huge_page - (aligned + size);
-  if (tail > 0) ::munmap(reinterpret_cast<void*>(aligned + size), tail);
+  if (end > aligned + size) ::munmap(reinterpret_cast<void*>(aligned + size), end - (aligned + size));
   return reinterpret_cast<void*>(aligned);
 }
 
@@ -137,5 +138,9 @@ struct Allocator {
     return true;
   }
 };
+
+/// A std::vector whose buffer is a huge-page mapping once it is large.
+template <class T>
+using Vector = std::vector<T, Allocator<T>>;
 
 }  // namespace sbmpc::huge_pages

@@ -1328,7 +1328,7 @@ class Sbmpo {
   std::size_t refinements_ = 0;  ///< sample doublings of the graph in use (refine())
   std::uint32_t steps_per_edge_ = 0;
   int steps_bits_ = 0;  ///< low bits of an edge into the goal's code holding its steps: bit_width(steps_per_edge_)
-  std::vector<Node, huge_pages::Allocator<Node>> nodes_;  ///< a large graph's on huge pages
+  huge_pages::Vector<Node> nodes_;  ///< on huge pages once large
   Pool<Edge> edges_;  ///< grows without a second copy (see Pool)
   std::uint32_t free_edge_ = npos;
   std::size_t free_edges_ = 0;  ///< length of the free list
@@ -1348,7 +1348,7 @@ class Sbmpo {
   std::vector<std::uint8_t> mark_;      ///< scratch for reroot()
   std::vector<std::uint32_t> scratch_;  ///< scratch for reroot()
   std::vector<std::uint32_t> remap_;    ///< scratch for reroot(): old node id -> new
-  std::vector<Node, huge_pages::Allocator<Node>> spare_nodes_;  ///< reroot() builds the kept graph here, then swaps
+  huge_pages::Vector<Node> spare_nodes_;  ///< reroot() builds the kept graph here, then swaps
   std::vector<Input> spare_node_u_;     ///< the same for node_u_
   Pool<Edge> spare_edges_;             ///< the same for the kept edges
   std::size_t expansions_ = 0;

@@ -153,7 +153,7 @@ class StateGrid {
   /// Double the table (at least 1024 slots); entries move by their stored hash
   /// bits alone. Past 2^32 slots the index simply stops using the higher bits.
   void grow() {
-    std::vector<Slot, huge_pages::Allocator<Slot>> old = std::move(slots_);
+    huge_pages::Vector<Slot> old = std::move(slots_);
     const std::size_t cap = old.empty() ? 1024 : 2 * old.size();
     slots_.assign(cap, Slot{});
     mask_ = cap - 1;
@@ -168,7 +168,7 @@ class StateGrid {
   }
 
   Vec<N> inv_res_ = Vec<N>::Zero();
-  std::vector<Slot, huge_pages::Allocator<Slot>> slots_;  ///< a large table on huge pages
+  huge_pages::Vector<Slot> slots_;  ///< on huge pages once large
   std::vector<std::uint32_t> used_;  ///< indices of the occupied slots (clear() resets only these)
   std::size_t mask_ = 0;
   std::size_t size_ = 0;

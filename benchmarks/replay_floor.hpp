@@ -14,8 +14,9 @@
 // Replay: a derivative call is one Euler step x + dt f(x, u) (the planner's
 // integration step; an RK4 step is four such calls), followed by the model's
 // guard valid() where it has one; queries go to the same World. For a model
-// with a lane derivative (sbmpc::LaneDerivativeModel: the search integrates two
-// samples in lockstep) the calls are replayed two at a time in Lanes<2>, as
+// with a lane derivative (sbmpc::LaneDerivativeModel: the search integrates four
+// samples in lockstep in AVX2 registers where the CPU has AVX2, else two) the
+// calls are replayed four (Lanes<4>, in an AVX2 function) or two at a time, as
 // the search takes them, with the lane guard. (RecordingModel's derivative() hides M's lane one, so
 // the recorded plan takes one rollout at a time: the same plan, bit for bit,
 // and every step recorded.)
@@ -121,31 +122,10 @@ class ReplayRecorder {
       const auto t0 = Clock::now();
       std::size_t i = 0;
       if constexpr (sbmpc::LaneDerivativeModel<M>) {
-        using L = sbmpc::Lanes<2>;
-        for (; i + 1 < calls_.size(); i += 2) {
-          const auto& [xa, ua] = calls_[i];
-          const auto& [xb, ub] = calls_[i + 1];
-          std::array<L, M::state_dim> x;
-          std::array<L, M::input_dim> u;
-          for (int j = 0; j < M::state_dim; ++j) {
-            const double v[2] = {xa[j], xb[j]};
-            x[static_cast<std::size_t>(j)] = L::load(v);
-          }
-          for (int j = 0; j < M::input_dim; ++j) {
-            const double v[2] = {ua[j], ub[j]};
-            u[static_cast<std::size_t>(j)] = L::load(v);
-          }
-          const auto d = model_.derivative(x, u);
-          std::array<L, M::state_dim> y;
-          for (std::size_t j = 0; j < x.size(); ++j) {
-            y[j] = x[j] + dt_ * d[j];
-            benchmark::DoNotOptimize(y[j]);
-          }
-          if constexpr (sbmpc::GuardedModel<M>) {  // the lane guard, as the search applies it
-            const unsigned ok = model_.valid(y).bits();
-            benchmark::DoNotOptimize(ok);
-          }
-        }
+#ifdef SBMPC_LANES_AVX2
+        if (sbmpc::cpu_has_avx2()) i = replay_wide_lanes();
+#endif
+        i = replay_lanes<2>(i);
       }
       for (; i < calls_.size(); ++i) {
         const auto& [x, u] = calls_[i];
@@ -163,6 +143,40 @@ class ReplayRecorder {
     model_calls_ += calls_.size();
     calls_.clear();
   }
+  /// Replays calls_[i..] W at a time (the last fewer than W left); returns the first left.
+  template <int W>
+  [[gnu::always_inline]] std::size_t replay_lanes(std::size_t i) {
+    using L = sbmpc::Lanes<W>;
+    for (; i + W <= calls_.size(); i += W) {
+      std::array<L, M::state_dim> x;
+      std::array<L, M::input_dim> u;
+      for (int j = 0; j < M::state_dim; ++j) {
+        double v[W];
+        for (int l = 0; l < W; ++l) v[l] = calls_[i + static_cast<std::size_t>(l)].first[j];
+        x[static_cast<std::size_t>(j)] = L::load(v);
+      }
+      for (int j = 0; j < M::input_dim; ++j) {
+        double v[W];
+        for (int l = 0; l < W; ++l) v[l] = calls_[i + static_cast<std::size_t>(l)].second[j];
+        u[static_cast<std::size_t>(j)] = L::load(v);
+      }
+      const auto d = model_.derivative(x, u);
+      std::array<L, M::state_dim> y;
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        y[j] = x[j] + dt_ * d[j];
+        benchmark::DoNotOptimize(y[j]);
+      }
+      if constexpr (sbmpc::GuardedModel<M>) {  // the lane guard, as the search applies it
+        const unsigned ok = model_.valid(y).bits();
+        benchmark::DoNotOptimize(ok);
+      }
+    }
+    return i;
+  }
+#ifdef SBMPC_LANES_AVX2
+  /// replay_lanes<4>(0) compiled for AVX2, the model's lane code inlined (as Sbmpo::rollout_wide_lanes()).
+  [[gnu::target("avx2"), gnu::flatten]] std::size_t replay_wide_lanes() { return replay_lanes<4>(0); }
+#endif
   void replay_queries() {
     double best = 0.0;
     for (int r = 0; r < replays; ++r) {

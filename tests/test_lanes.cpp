@@ -2,8 +2,9 @@
 // operation is the scalar operation bit for bit (the lane rollouts' exactness rests
 // on it), sin_cos() of Lanes is the scalar sin_cos() lane by lane, the lane derivatives
 // (and Kinematic3D's and NPS AUV II full's lane guards) are the scalar ones, and SBMPO with lockstep rollouts plans exactly as
-// with one rollout at a time. Built twice: with SSE2 (test_models) and with
-// SBMPC_NO_SIMD, the portable loops (test_lanes_portable).
+// with one rollout at a time, four samples at a time (AVX2) as two. Built twice:
+// with SSE2, Lanes<4> in AVX2 (test_models), and with SBMPC_NO_SIMD, the portable
+// loops (test_lanes_portable).
 #include "brute_force_balls.hpp"
 #include "same_plan.hpp"
 #include <sbmpc/base/lanes.hpp>
@@ -144,16 +145,27 @@ void check_sin_cos() {
   CHECK(fast * 2 > v.size());  // most groups take the lane polynomial, not the per-lane fallback
 }
 
+/// Lanes<4> is one AVX register (SBMPC_LANES_AVX2): its operations run only on a CPU with AVX2.
+bool lanes4_run_here() {
+#ifdef SBMPC_LANES_AVX2
+  if (!sbmpc::cpu_has_avx2()) {
+    WARN("this CPU has no AVX2: Lanes<4> not checked");
+    return false;
+  }
+#endif
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("lanes: every operation is the scalar operation, lane by lane", "[lanes]") {
   check_operations<2>();
-  check_operations<4>();
+  if (lanes4_run_here()) check_operations<4>();
 }
 
 TEST_CASE("lanes: sin_cos of every lane is the scalar sin_cos bit for bit", "[lanes][sin_cos]") {
   check_sin_cos<2>();
-  check_sin_cos<4>();
+  if (lanes4_run_here()) check_sin_cos<4>();
 }
 
 TEST_CASE("lanes: Kinematic2D's lane derivative is its derivative", "[lanes][kinematic2d]") {
@@ -275,7 +287,8 @@ struct PathBalls {
   }
 };
 
-/// Plans with lane rollouts and with per-step scalar rollouts must be the same.
+/// Plans with lane rollouts (four samples at a time where the CPU has AVX2, and two)
+/// and with per-step scalar rollouts must be the same.
 template <class M>
 bool same_plans(const M& m, const BruteForceBalls<M::position_dim>& world, const sbmpc::Settings<M::state_dim>& s,
                 const sbmpc::Problem<M>& pr) {
@@ -284,12 +297,21 @@ bool same_plans(const M& m, const BruteForceBalls<M::position_dim>& world, const
   static_assert(ByLanes::lane_rollouts && !OneByOne::lane_rollouts);
   const PathBalls<M::position_dim> by_path{&world};
   ByLanes lanes(m, by_path, s);
+  ByLanes pairs(m, by_path, s);
   OneByOne scalar(m, world, s);
+#ifdef SBMPC_LANES_AVX2
+  REQUIRE(lanes.wide_lanes() == sbmpc::cpu_has_avx2());  // on by default where it can run
+#endif
+  REQUIRE_FALSE(pairs.set_wide_lanes(false));
+  REQUIRE_FALSE(scalar.wide_lanes());
   const auto a = lanes.plan(pr);
+  const auto two = pairs.plan(pr);
   const auto b = scalar.plan(pr);
   require_same_plan(a, b);
+  require_same_plan(two, b);
   // Every stored edge re-integrated by the scalar rollout: the same end, steps and cost.
   CHECK(lanes.check_invariants().empty());
+  CHECK(pairs.check_invariants().empty());
   return a.status == sbmpc::PlanStatus::success;
 }
 

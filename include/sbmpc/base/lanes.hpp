@@ -2,11 +2,15 @@
 /// \file
 /// W doubles operated on together: the search integrates W input samples from
 /// one node in lockstep (Sbmpo's lane rollout, for models with a
-/// LaneDerivativeModel). On x86-64 a Lanes<W> is W/2 SSE2 registers; elsewhere,
-/// or with SBMPC_NO_SIMD defined, plain loops. Every operation is the IEEE
-/// operation of the scalar code lane by lane (add, subtract, multiply, divide, sqrt,
-/// ordered compares, sign flips): no fused multiply-add, no reordering, so each
-/// lane's results are bit for bit the scalar code's (tests/test_lanes.cpp).
+/// LaneDerivativeModel). On x86-64 a Lanes<W> is W/2 SSE2 registers, except
+/// Lanes<4> with GCC or Clang: one AVX register, its operations compiled for AVX2
+/// (gnu::target), to be used only inside a function compiled for AVX2 too, on a
+/// CPU that has it (cpu_has_avx2(); Sbmpo's wide rollout). Elsewhere, or with
+/// SBMPC_NO_SIMD defined, plain loops (SBMPC_NO_AVX2: Lanes<4> as two SSE2
+/// registers). Every operation is the IEEE operation of the scalar code lane by
+/// lane (add, subtract, multiply, divide, sqrt, ordered compares, sign flips): no
+/// fused multiply-add, no reordering, so each lane's results are bit for bit the
+/// scalar code's (tests/test_lanes.cpp).
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +18,10 @@
 #if defined(__SSE2__) && !defined(SBMPC_NO_SIMD)
 #include <emmintrin.h>
 #define SBMPC_LANES_SSE2 1
+#endif
+#if defined(SBMPC_LANES_SSE2) && defined(__GNUC__) && !defined(SBMPC_NO_AVX2)
+#include <immintrin.h>
+#define SBMPC_LANES_AVX2 1
 #endif
 
 namespace sbmpc {
@@ -209,6 +217,91 @@ template <int W>
 #endif
   return r;
 }
+
+#ifdef SBMPC_LANES_AVX2
+/// True when this CPU (and its operating system) runs AVX2: Lanes<4> may be used.
+[[nodiscard]] inline bool cpu_has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+
+// Lanes<4> as one AVX register. Its operations carry gnu::target("avx2") and are
+// inlined into the AVX2 function that uses them (Sbmpo::rollout_wide_lanes(), with
+// gnu::flatten), through the model code written once for double and for lanes,
+// which is compiled for the baseline: they are not always_inline, which would ask
+// GCC and Clang to inline them into that baseline code, an error. Copies too go
+// through AVX2 functions: with trivial copies GCC moved a Lanes<4> inside the
+// baseline code in two 16-byte halves, and the 32-byte load after it stalled
+// (4.2.4 median 1.34 ms against 1.01 ms). A non-trivial copy also makes the ABI
+// pass and return a Lanes<4> by reference in every function, whatever its target.
+// The same IEEE operations as the SSE2 ones lane by lane, so the same bits.
+#define SBMPC_AVX2_FN [[nodiscard, gnu::target("avx2")]] inline
+template <>
+struct Lanes<4> {
+  __m256d v;
+  Lanes() = default;
+  [[gnu::target("avx2")]] Lanes(__m256d x) : v(x) {}
+  [[gnu::target("avx2")]] Lanes(const Lanes& o) : v(o.v) {}
+  [[gnu::target("avx2")]] Lanes& operator=(const Lanes& o) {
+    v = o.v;
+    return *this;
+  }
+  SBMPC_AVX2_FN static Lanes broadcast(double c) { return {_mm256_set1_pd(c)}; }
+  SBMPC_AVX2_FN static Lanes load(const double* p) { return {_mm256_loadu_pd(p)}; }
+  [[gnu::target("avx2")]] void store(double* p) const { _mm256_storeu_pd(p, v); }
+  SBMPC_AVX2_FN friend Lanes operator+(const Lanes& a, const Lanes& b) { return {_mm256_add_pd(a.v, b.v)}; }
+  SBMPC_AVX2_FN friend Lanes operator-(const Lanes& a, const Lanes& b) { return {_mm256_sub_pd(a.v, b.v)}; }
+  SBMPC_AVX2_FN friend Lanes operator*(const Lanes& a, const Lanes& b) { return {_mm256_mul_pd(a.v, b.v)}; }
+  SBMPC_AVX2_FN friend Lanes operator/(const Lanes& a, const Lanes& b) { return {_mm256_div_pd(a.v, b.v)}; }
+  SBMPC_AVX2_FN friend Lanes operator+(const Lanes& a, double b) { return a + broadcast(b); }
+  SBMPC_AVX2_FN friend Lanes operator+(double a, const Lanes& b) { return broadcast(a) + b; }
+  SBMPC_AVX2_FN friend Lanes operator-(const Lanes& a, double b) { return a - broadcast(b); }
+  SBMPC_AVX2_FN friend Lanes operator-(double a, const Lanes& b) { return broadcast(a) - b; }
+  SBMPC_AVX2_FN friend Lanes operator*(const Lanes& a, double b) { return a * broadcast(b); }
+  SBMPC_AVX2_FN friend Lanes operator*(double a, const Lanes& b) { return broadcast(a) * b; }
+  SBMPC_AVX2_FN friend Lanes operator-(const Lanes& a) { return {_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))}; }
+  SBMPC_AVX2_FN friend Lanes sqrt(const Lanes& a) { return {_mm256_sqrt_pd(a.v)}; }
+  /// std::max(a, b) = (a < b) ? b : a; maxpd(x, y) = (x > y) ? x : y: x = b, y = a (as the SSE2 max).
+  SBMPC_AVX2_FN friend Lanes max(const Lanes& a, const Lanes& b) { return {_mm256_max_pd(b.v, a.v)}; }
+  SBMPC_AVX2_FN friend Lanes abs(const Lanes& a) {
+    return {_mm256_and_pd(a.v, _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL)))};
+  }
+};
+template <>
+struct LaneMask<4> {
+  __m256d v;
+  LaneMask() = default;
+  [[gnu::target("avx2")]] LaneMask(__m256d x) : v(x) {}
+  [[gnu::target("avx2")]] LaneMask(const LaneMask& o) : v(o.v) {}  // see Lanes<4>
+  [[gnu::target("avx2")]] LaneMask& operator=(const LaneMask& o) {
+    v = o.v;
+    return *this;
+  }
+  SBMPC_AVX2_FN unsigned bits() const { return static_cast<unsigned>(_mm256_movemask_pd(v)); }
+  SBMPC_AVX2_FN friend LaneMask operator&(const LaneMask& a, const LaneMask& b) { return {_mm256_and_pd(a.v, b.v)}; }
+  SBMPC_AVX2_FN friend LaneMask operator^(const LaneMask& a, const LaneMask& b) { return {_mm256_xor_pd(a.v, b.v)}; }
+};
+// Ordered, non-signalling compares: false for NaN, as cmplt/cmple/cmpge/cmpgt_pd.
+SBMPC_AVX2_FN LaneMask<4> operator<(const Lanes<4>& a, const Lanes<4>& b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+SBMPC_AVX2_FN LaneMask<4> operator<=(const Lanes<4>& a, const Lanes<4>& b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)}; }
+SBMPC_AVX2_FN LaneMask<4> operator>=(const Lanes<4>& a, const Lanes<4>& b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
+SBMPC_AVX2_FN LaneMask<4> operator>(const Lanes<4>& a, const Lanes<4>& b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+SBMPC_AVX2_FN Lanes<4> select(const LaneMask<4>& m, const Lanes<4>& a, const Lanes<4>& b) {
+  return {_mm256_blendv_pd(b.v, a.v, m.v)};  // a mask lane is all ones or all zeros
+}
+SBMPC_AVX2_FN Lanes<4> negate_where(const LaneMask<4>& m, const Lanes<4>& a) {
+  return {_mm256_xor_pd(a.v, _mm256_and_pd(m.v, _mm256_set1_pd(-0.0)))};
+}
+SBMPC_AVX2_FN LaneMask<4> int_bit(const Lanes<4>& k, int bit) {
+  const __m256i q = _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(k.v));  // int32, sign-extended to each 64-bit lane
+  const __m256i b = _mm256_set1_epi64x(std::int64_t{1} << bit);
+  return {_mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(q, b), b))};
+}
+#undef SBMPC_AVX2_FN
+#endif
 
 /// m ? a : b: select() for code written once for double and for Lanes.
 [[nodiscard, gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }

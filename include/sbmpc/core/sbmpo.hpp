@@ -131,6 +131,13 @@ class Sbmpo {
   static constexpr bool lane_rollouts = LaneDerivativeModel<M> && (!GuardedModel<M> || LaneGuardedModel<M>) &&
                                         !DiscreteStepModel<M> && by_path && std::same_as<Cost, DistanceCost>;
   static constexpr int lane_width = 2;
+#ifdef SBMPC_LANES_AVX2
+  /// Samples of a wide group: rollout_wide_lanes(), one AVX register per coordinate
+  /// (on a CPU with AVX2: wide_lanes()).
+  static constexpr int wide_lane_width = 4;
+#else
+  static constexpr int wide_lane_width = lane_width;
+#endif
 
   /// \param model and \param checker are referenced, not copied: keep them alive.
   /// \param settings an empty grid_resolution takes the model's grid (default_settings(model)).
@@ -423,6 +430,21 @@ class Sbmpo {
   /// or with delta-u sampling (Problem::input_change) input changes in [-input_change, input_change].
   [[nodiscard]] const std::vector<Input>& samples() const { return samples_; }
 
+  /// True when an expansion integrates its samples four at a time in AVX2 registers
+  /// (rollout_wide_lanes(); lane_rollouts with forward Euler), else two at a time:
+  /// the same plans bit for bit either way (tests/test_lanes.cpp). On by default
+  /// where the CPU has AVX2 (cpu_has_avx2()).
+  [[nodiscard]] bool wide_lanes() const { return wide_lanes_; }
+  /// Turn wide lanes on (where the CPU has AVX2 and lane_rollouts) or off; returns wide_lanes().
+  bool set_wide_lanes(bool on) {
+#ifdef SBMPC_LANES_AVX2
+    wide_lanes_ = on && lane_rollouts && cpu_has_avx2();
+#else
+    (void)on;
+#endif
+    return wide_lanes_;
+  }
+
   /// Debug check of the graph invariants that make plans executable; returns
   /// an empty string when they hold, else the first violation. Recomputed
   /// independently of the search's bookkeeping: (1) a node with a best
@@ -593,7 +615,7 @@ class Sbmpo {
     // must fit an edge into the goal's code: validate() guarantees it (< 2 x 10^7 < 2^25).
     if ((static_cast<std::uint64_t>(sample_ceiling()) << steps_bits_) > (std::uint64_t{1} << goal_code_bits))
       throw ProblemError("control_period", "too many integration steps per control period for the edge encoding");
-    if constexpr (by_path) edge_path_.resize((lane_rollouts ? lane_width : 1) * (path_chunk + 1));  // a chunk per lane
+    if constexpr (by_path) edge_path_.resize((lane_rollouts ? wide_lane_width : 1) * (path_chunk + 1));  // a chunk per lane
     nodes_.clear();
     edges_.clear();
     // A new planner makes room for a typical search at once: growing the pools by doubling
@@ -951,7 +973,22 @@ class Sbmpo {
   void rollout_lanes(const State& x0, double t0, const Input* u, Rollout* out) const
     requires lane_rollouts
   {
-    constexpr int W = lane_width;
+    lockstep_rollouts<lane_width>(x0, t0, u, out);
+  }
+#ifdef SBMPC_LANES_AVX2
+  /// rollout_lanes() of wide_lane_width inputs, compiled for AVX2 (one register per
+  /// coordinate: Lanes<4>), the model's lane code inlined into it (flatten). The same
+  /// operations lane by lane, so the same bits. Only on a CPU with AVX2 (wide_lanes()).
+  [[gnu::target("avx2"), gnu::flatten]] void rollout_wide_lanes(const State& x0, double t0, const Input* u,
+                                                                Rollout* out) const
+    requires lane_rollouts
+  {
+    lockstep_rollouts<wide_lane_width>(x0, t0, u, out);
+  }
+#endif
+  /// The lockstep rollout of W samples (rollout_lanes(), rollout_wide_lanes()).
+  template <int W>
+  [[gnu::always_inline]] void lockstep_rollouts(const State& x0, double t0, const Input* u, Rollout* out) const {
     using L = Lanes<W>;
     constexpr std::size_t stride = path_chunk + 1;  // lane l's unchecked positions: edge_path_[l * stride ..]
     const double dt = settings_.integration_step;
@@ -1104,6 +1141,18 @@ class Sbmpo {
     std::uint32_t s = first;
     if constexpr (lane_rollouts) {
       if (settings_.integrator == Integrator::euler) {
+#ifdef SBMPC_LANES_AVX2
+        if (wide_lanes_) {  // groups of 4 while 3 or more are left (the last repeats its last sample)
+          for (; s + 2 < count; s += wide_lane_width) {
+            std::array<Input, wide_lane_width> u;
+            std::array<Rollout, wide_lane_width> r;
+            const std::uint32_t n = std::min<std::uint32_t>(wide_lane_width, count - s);
+            for (std::uint32_t l = 0; l < wide_lane_width; ++l) u[l] = edge_input(v, s + std::min(l, n - 1));
+            rollout_wide_lanes(nodes_[v].x, nodes_[v].t, u.data(), r.data());
+            for (std::uint32_t l = 0; l < n; ++l) keep(s + l, r[l]);
+          }
+        }
+#endif
         for (; s + 1 < count; s += lane_width) {  // groups of lane_width; a shorter last group repeats its last sample, one left alone takes rollout()
           std::array<Input, lane_width> u;
           std::array<Rollout, lane_width> r;
@@ -1343,6 +1392,11 @@ class Sbmpo {
     std::uint32_t hash;                ///< StateGrid::hash(cell)
   };
   std::vector<Rolled> rolled_;  ///< an expansion's valid rollouts, before they become edges (add_out_edges)
+#ifdef SBMPC_LANES_AVX2
+  bool wide_lanes_ = lane_rollouts && cpu_has_avx2();  ///< see wide_lanes()
+#else
+  bool wide_lanes_ = false;
+#endif
   std::vector<std::uint32_t> path_;  ///< scratch for extract()
   mutable std::vector<Position> edge_path_;  ///< scratch for rollout(): an edge's unchecked positions (by_path)
   std::vector<std::uint8_t> mark_;      ///< scratch for reroot()
